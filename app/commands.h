@@ -1,0 +1,23 @@
+#pragma once
+// One function per `hopper` subcommand; each registers its options and a
+// callback on the CLI11 app. Callbacks report failure by throwing
+// hopperflow::Error (or ExitCode); only main() turns that into an exit status.
+#include <CLI/CLI.hpp>
+
+namespace hopperflow::app {
+
+// Thrown by a command that must end with a specific exit status (e.g. 130
+// after SIGINT) once it has already printed what happened.
+struct ExitCode {
+  int code;
+};
+
+void add_run_command(CLI::App& app);        // app/cmd_run.cpp
+void add_info_command(CLI::App& app);       // app/cmd_info.cpp
+void add_bench_command(CLI::App& app);      // app/cmd_bench.cpp
+void add_analyze_command(CLI::App& app);    // app/cmd_analyze.cpp
+void add_render_command(CLI::App& app);     // app/cmd_render.cpp
+void add_figures_command(CLI::App& app);    // app/cmd_figures.cpp
+void add_reproduce_command(CLI::App& app);  // app/cmd_reproduce.cpp
+
+}  // namespace hopperflow::app

@@ -1,0 +1,1 @@
+# Google Benchmark targets (engine owner adds them here).

@@ -1,0 +1,70 @@
+#pragma once
+// engine::Simulation — the event-driven hopper. Built from a validated
+// SceneDesc; hands out one Frame per window through a callback and never
+// holds a pointer back to its caller. Knows nothing of HDF5, GL or analysis.
+//
+//   engine::Simulation sim(scene);
+//   auto stats = sim.run([&](const Frame& f) { writer.append(f); }, &stop_flag,
+//                        [](const engine::Progress& p) { print(p); });
+//
+// CONTRACT (shared with io/, app/): the members below keep these signatures;
+// the engine may add more.
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/frame.h"
+#include "core/scene.h"
+
+namespace hopperflow::engine {
+
+struct Progress {
+  double sim_time = 0.0, duration = 0.0;
+  std::uint64_t events = 0, collisions = 0;
+  double wall_seconds = 0.0;
+  double events_per_second = 0.0;  // recent rate
+};
+
+struct RunStats {
+  double sim_time = 0.0;          // simulated time reached
+  std::int64_t frames = 0;        // frames emitted
+  std::uint64_t events = 0;       // executed events (all kinds)
+  std::uint64_t collisions = 0;   // disk–disk collisions
+  double wall_seconds = 0.0;
+  bool interrupted = false;       // stopped through the stop flag before `duration`
+  std::string stop_reason;        // "" if completed; else why (signal, watchdog, wall limit)
+};
+
+class SimulationImpl;
+
+class Simulation {
+ public:
+  // Throws hopperflow::Error if the scene cannot be built (e.g. disks do not fit).
+  explicit Simulation(const SceneDesc& scene);
+  ~Simulation();
+  Simulation(Simulation&&) noexcept;
+  Simulation& operator=(Simulation&&) noexcept;
+
+  using FrameSink = std::function<void(const Frame&)>;
+  using ProgressSink = std::function<void(const Progress&)>;
+
+  // Runs from the current time to scene.duration, emitting a Frame at the end
+  // of every window. Checks `stop` (if given) between events and returns early
+  // with interrupted = true when it becomes true; the last frame emitted is
+  // the last complete window. `progress` is called about once per wall second.
+  RunStats run(const FrameSink& on_frame, const std::atomic<bool>* stop = nullptr,
+               const ProgressSink& progress = {});
+
+  // Time-independent per-disk data (index = disk id).
+  const std::vector<double>& radius() const;
+  const std::vector<int>& species() const;  // index into SceneDesc::species
+  const SceneDesc& scene() const;
+
+ private:
+  std::unique_ptr<SimulationImpl> impl_;
+};
+
+}  // namespace hopperflow::engine

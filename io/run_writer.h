@@ -1,0 +1,51 @@
+#pragma once
+// io::RunWriter — writes one run as an H5MD 1.1 file (layout: io/RUNFILE.md).
+// The file is written under `<path>.part` and renamed to `path` by finish();
+// if the run stops early (signal, error) close_incomplete() flushes it,
+// marks it incomplete and leaves it readable as `<path>.part` — an earlier
+// file at `path` is never touched before a run completes.
+//
+//   io::RunWriter w("runs/a.h5", scene, sim.radius(), sim.species());
+//   sim.run([&](const Frame& f) { w.append(f); });
+//   w.finish(stats);
+//
+// CONTRACT (shared with engine/, app/, analysis/, render/).
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <vector>
+
+#include "core/frame.h"
+#include "core/scene.h"
+
+namespace hopperflow::io {
+
+// Whole-run facts stored in /parameters/status (see RUNFILE.md).
+struct RunStatus {
+  bool complete = false;
+  std::int64_t frames = 0;
+  double sim_time = 0.0;
+  std::uint64_t events = 0, collisions = 0;
+  double wall_seconds = 0.0;
+  std::string stop_reason;
+};
+
+class RunWriterImpl;
+
+class RunWriter {
+ public:
+  // Throws hopperflow::Error naming the path if it cannot be created.
+  RunWriter(const std::filesystem::path& path, const SceneDesc& scene,
+            const std::vector<double>& radius, const std::vector<int>& species);
+  ~RunWriter();  // without finish(): behaves like close_incomplete()
+
+  void append(const Frame& frame);           // frames must come in order
+  void finish(const RunStatus& status);      // complete: rename .part -> path
+  void close_incomplete(const RunStatus& status);  // leave readable .part, marked incomplete
+  std::filesystem::path temp_path() const;
+
+ private:
+  std::unique_ptr<RunWriterImpl> impl_;
+};
+
+}  // namespace hopperflow::io
