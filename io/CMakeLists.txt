@@ -1,4 +1,4 @@
-# hopperflow::io — placeholder target until its sources land.
-add_library(hopperflow_io INTERFACE)
+# hopperflow::io — H5MD run files (layout: io/RUNFILE.md).
+add_library(hopperflow_io STATIC h5.cpp run_writer.cpp run_reader.cpp)
 add_library(hopperflow::io ALIAS hopperflow_io)
-target_link_libraries(hopperflow_io INTERFACE hopperflow::core)
+target_link_libraries(hopperflow_io PUBLIC hopperflow::core PRIVATE hopperflow::scene hdf5::hdf5 fmt::fmt)

@@ -1,0 +1,240 @@
+// HDF5 helpers for io/ (see h5.h).
+#include "io/h5.h"
+
+#include <fmt/core.h>
+
+#include "core/error.h"
+
+namespace hopperflow::io::h5 {
+
+void Handle::reset() {
+  if (id_ < 0) return;
+  switch (H5Iget_type(id_)) {
+    case H5I_FILE: H5Fclose(id_); break;
+    case H5I_GROUP: H5Gclose(id_); break;
+    case H5I_DATASET: H5Dclose(id_); break;
+    case H5I_DATASPACE: H5Sclose(id_); break;
+    case H5I_DATATYPE: H5Tclose(id_); break;
+    case H5I_ATTR: H5Aclose(id_); break;
+    case H5I_GENPROP_LST: H5Pclose(id_); break;
+    default: break;
+  }
+  id_ = H5I_INVALID_HID;
+}
+
+void silence_errors() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+
+std::string last_error() {
+  std::string msg;
+  H5Ewalk2(
+      H5E_DEFAULT, H5E_WALK_UPWARD,
+      [](unsigned, const H5E_error2_t* e, void* data) -> herr_t {
+        auto* out = static_cast<std::string*>(data);
+        if (out->empty() && e->desc) *out = e->desc;
+        return 0;
+      },
+      &msg);
+  return msg;
+}
+
+hid_t check(hid_t id, const std::string& context, std::string_view what) {
+  if (id < 0) {
+    std::string detail = last_error();
+    throw Error(detail.empty() ? fmt::format("{}: {}", context, what)
+                               : fmt::format("{}: {} ({})", context, what, detail));
+  }
+  return id;
+}
+
+void check_status(herr_t status, const std::string& context, std::string_view what) {
+  check(status < 0 ? H5I_INVALID_HID : 0, context, what);
+}
+
+Handle create_group(hid_t parent, const char* name, const std::string& ctx) {
+  Handle gcpl(H5Pcreate(H5P_GROUP_CREATE));
+  H5Pset_obj_track_times(gcpl.get(), false);  // no timestamps: same run -> same bytes
+  return Handle(check(H5Gcreate2(parent, name, H5P_DEFAULT, gcpl.get(), H5P_DEFAULT), ctx,
+                      fmt::format("cannot create group {}", name)));
+}
+
+namespace {
+
+void write_attr_raw(hid_t obj, const char* name, hid_t type, const std::vector<hsize_t>& dims,
+                    const void* data, const std::string& ctx) {
+  if (H5Aexists(obj, name) > 0) H5Adelete(obj, name);
+  Handle space(dims.empty() ? H5Screate(H5S_SCALAR)
+                            : H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr));
+  Handle attr(check(H5Acreate2(obj, name, type, space.get(), H5P_DEFAULT, H5P_DEFAULT), ctx,
+                    fmt::format("cannot create attribute {}", name)));
+  check_status(H5Awrite(attr.get(), type, data), ctx, fmt::format("cannot write attribute {}", name));
+}
+
+Handle string_type(std::size_t size) {
+  Handle t(H5Tcopy(H5T_C_S1));
+  H5Tset_size(t.get(), std::max<std::size_t>(size, 1));
+  H5Tset_strpad(t.get(), H5T_STR_NULLPAD);
+  return t;
+}
+
+Handle open_attr(hid_t obj, const char* name, const std::string& ctx) {
+  return Handle(check(H5Aopen(obj, name, H5P_DEFAULT), ctx, fmt::format("missing attribute '{}'", name)));
+}
+
+}  // namespace
+
+void write_attr(hid_t obj, const char* name, double v, const std::string& ctx) {
+  write_attr_raw(obj, name, H5T_NATIVE_DOUBLE, {}, &v, ctx);
+}
+void write_attr(hid_t obj, const char* name, std::int64_t v, const std::string& ctx) {
+  write_attr_raw(obj, name, H5T_NATIVE_INT64, {}, &v, ctx);
+}
+void write_attr(hid_t obj, const char* name, std::uint64_t v, const std::string& ctx) {
+  write_attr_raw(obj, name, H5T_NATIVE_UINT64, {}, &v, ctx);
+}
+void write_attr(hid_t obj, const char* name, int v, const std::string& ctx) {
+  write_attr_raw(obj, name, H5T_NATIVE_INT32, {}, &v, ctx);
+}
+void write_attr(hid_t obj, const char* name, std::string_view v, const std::string& ctx) {
+  Handle t = string_type(v.size());
+  std::string buf(v);
+  buf.resize(std::max<std::size_t>(v.size(), 1), '\0');
+  write_attr_raw(obj, name, t.get(), {}, buf.data(), ctx);
+}
+void write_attr(hid_t obj, const char* name, const std::vector<double>& v, const std::string& ctx) {
+  write_attr_raw(obj, name, H5T_NATIVE_DOUBLE, {v.size()}, v.data(), ctx);
+}
+void write_attr(hid_t obj, const char* name, const std::vector<int>& v, const std::string& ctx) {
+  write_attr_raw(obj, name, H5T_NATIVE_INT32, {v.size()}, v.data(), ctx);
+}
+void write_attr(hid_t obj, const char* name, const std::vector<std::string>& v, const std::string& ctx) {
+  std::size_t width = 1;
+  for (const auto& s : v) width = std::max(width, s.size());
+  std::string buf(width * v.size(), '\0');
+  for (std::size_t i = 0; i < v.size(); ++i) buf.replace(i * width, v[i].size(), v[i]);
+  Handle t = string_type(width);
+  write_attr_raw(obj, name, t.get(), {v.size()}, buf.data(), ctx);
+}
+
+void write_dataset(hid_t parent, const char* name, hid_t mem_type, hid_t file_type,
+                   const std::vector<hsize_t>& dims, const void* data, const std::string& ctx) {
+  Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr));
+  Handle dcpl(H5Pcreate(H5P_DATASET_CREATE));
+  H5Pset_obj_track_times(dcpl.get(), false);
+  Handle d(check(H5Dcreate2(parent, name, file_type, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT), ctx,
+                 fmt::format("cannot create dataset {}", name)));
+  bool empty = false;
+  for (auto n : dims) empty |= n == 0;
+  if (!empty)
+    check_status(H5Dwrite(d.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), ctx,
+                 fmt::format("cannot write dataset {}", name));
+}
+
+void write_string_dataset(hid_t parent, const char* name, std::string_view text, const std::string& ctx) {
+  Handle t = string_type(text.size());
+  std::string buf(text);
+  buf.resize(std::max<std::size_t>(text.size(), 1), '\0');
+  Handle space(H5Screate(H5S_SCALAR));
+  Handle dcpl(H5Pcreate(H5P_DATASET_CREATE));
+  H5Pset_obj_track_times(dcpl.get(), false);
+  Handle d(check(H5Dcreate2(parent, name, t.get(), space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT), ctx,
+                 fmt::format("cannot create dataset {}", name)));
+  check_status(H5Dwrite(d.get(), t.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()), ctx,
+               fmt::format("cannot write dataset {}", name));
+}
+
+bool exists(hid_t file, const std::string& path) {
+  // H5Lexists fails on a missing intermediate group, so test each prefix.
+  std::size_t pos = 0;
+  while ((pos = path.find('/', pos + 1)) != std::string::npos)
+    if (H5Lexists(file, path.substr(0, pos).c_str(), H5P_DEFAULT) <= 0) return false;
+  return H5Lexists(file, path.c_str(), H5P_DEFAULT) > 0;
+}
+
+bool has_attr(hid_t obj, const char* name) { return H5Aexists(obj, name) > 0; }
+
+double read_attr_double(hid_t obj, const char* name, const std::string& ctx) {
+  Handle a = open_attr(obj, name, ctx);
+  double v = 0;
+  check_status(H5Aread(a.get(), H5T_NATIVE_DOUBLE, &v), ctx, fmt::format("cannot read attribute '{}'", name));
+  return v;
+}
+
+std::int64_t read_attr_int(hid_t obj, const char* name, const std::string& ctx) {
+  Handle a = open_attr(obj, name, ctx);
+  std::int64_t v = 0;
+  check_status(H5Aread(a.get(), H5T_NATIVE_INT64, &v), ctx, fmt::format("cannot read attribute '{}'", name));
+  return v;
+}
+
+std::vector<std::int64_t> read_attr_ints(hid_t obj, const char* name, const std::string& ctx) {
+  Handle a = open_attr(obj, name, ctx);
+  Handle space(H5Aget_space(a.get()));
+  hssize_t n = H5Sget_simple_extent_npoints(space.get());
+  std::vector<std::int64_t> v(static_cast<std::size_t>(std::max<hssize_t>(n, 0)));
+  check_status(H5Aread(a.get(), H5T_NATIVE_INT64, v.data()), ctx, fmt::format("cannot read attribute '{}'", name));
+  return v;
+}
+
+std::string read_attr_string(hid_t obj, const char* name, const std::string& ctx) {
+  Handle a = open_attr(obj, name, ctx);
+  Handle ftype(H5Aget_type(a.get()));
+  if (H5Tget_class(ftype.get()) != H5T_STRING) throw Error(fmt::format("{}: attribute '{}' is not a string", ctx, name));
+  if (H5Tis_variable_str(ftype.get()) > 0) {
+    char* s = nullptr;
+    Handle mt(H5Tcopy(H5T_C_S1));
+    H5Tset_size(mt.get(), H5T_VARIABLE);
+    check_status(H5Aread(a.get(), mt.get(), &s), ctx, fmt::format("cannot read attribute '{}'", name));
+    std::string out = s ? s : "";
+    H5free_memory(s);
+    return out;
+  }
+  std::size_t size = H5Tget_size(ftype.get());
+  std::string buf(size, '\0');
+  check_status(H5Aread(a.get(), ftype.get(), buf.data()), ctx, fmt::format("cannot read attribute '{}'", name));
+  buf.resize(buf.find('\0') == std::string::npos ? buf.size() : buf.find('\0'));
+  return buf;
+}
+
+std::string read_string_dataset(hid_t obj, const char* name, const std::string& ctx) {
+  Handle d(check(H5Dopen2(obj, name, H5P_DEFAULT), ctx, fmt::format("missing dataset {}", name)));
+  Handle ftype(H5Dget_type(d.get()));
+  if (H5Tget_class(ftype.get()) != H5T_STRING) throw Error(fmt::format("{}: {} is not a string", ctx, name));
+  if (H5Tis_variable_str(ftype.get()) > 0) {
+    char* s = nullptr;
+    Handle mt(H5Tcopy(H5T_C_S1));
+    H5Tset_size(mt.get(), H5T_VARIABLE);
+    check_status(H5Dread(d.get(), mt.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &s), ctx, fmt::format("cannot read {}", name));
+    std::string out = s ? s : "";
+    H5free_memory(s);
+    return out;
+  }
+  std::string buf(H5Tget_size(ftype.get()), '\0');
+  check_status(H5Dread(d.get(), ftype.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()), ctx,
+               fmt::format("cannot read {}", name));
+  buf.resize(buf.find('\0') == std::string::npos ? buf.size() : buf.find('\0'));
+  return buf;
+}
+
+std::vector<hsize_t> dataset_dims(hid_t dset, const std::string& ctx) {
+  Handle space(check(H5Dget_space(dset), ctx, "cannot read a dataset's shape"));
+  int rank = H5Sget_simple_extent_ndims(space.get());
+  std::vector<hsize_t> dims(static_cast<std::size_t>(std::max(rank, 0)));
+  if (rank > 0) H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr);
+  return dims;
+}
+
+void read_rows(hid_t dset, hid_t mem_type, hsize_t first, hsize_t count, void* out, const std::string& ctx) {
+  if (count == 0) return;
+  std::vector<hsize_t> dims = dataset_dims(dset, ctx);
+  std::vector<hsize_t> start(dims.size(), 0), extent = dims;
+  start[0] = first;
+  extent[0] = count;
+  Handle file_space(H5Dget_space(dset));
+  check_status(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(), nullptr, extent.data(), nullptr),
+               ctx, "bad row range");
+  Handle mem_space(H5Screate_simple(static_cast<int>(extent.size()), extent.data(), nullptr));
+  check_status(H5Dread(dset, mem_type, mem_space.get(), file_space.get(), H5P_DEFAULT, out), ctx,
+               "cannot read dataset (damaged file?)");
+}
+
+}  // namespace hopperflow::io::h5

@@ -1,0 +1,358 @@
+// RunReader: checks the layout of a run file and streams its contents.
+#include "io/run_reader.h"
+
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <cstring>
+#include <fstream>
+#include <map>
+
+#include "core/error.h"
+#include "io/h5.h"
+#include "io/layout.h"
+#include "scene/scene_parser.h"
+
+namespace hopperflow::io {
+namespace fs = std::filesystem;
+using h5::Handle;
+
+class RunReaderImpl {
+ public:
+  explicit RunReaderImpl(const fs::path& path) : path_(path), ctx_(path.string()) {
+    h5::silence_errors();
+    open_file();
+    check_format();
+    read_parameters();
+    read_layout();
+  }
+
+  fs::path path_;
+  std::string ctx_;
+  Handle file_;
+  SceneDesc scene_;
+  RunStatus status_;
+  FieldGrid grid_;
+  std::int64_t frames_ = 0, n_ = 0;
+  std::vector<double> frame_times_, radius_;
+  std::vector<int> species_;
+  std::vector<std::int64_t> traj_frames_, pair_steps_, pair_offsets_;
+  std::map<std::string, Handle, std::less<>> datasets_;  // value datasets by path
+
+  hid_t dataset(std::string_view path) const {
+    auto it = datasets_.find(path);
+    if (it == datasets_.end()) throw Error(fmt::format("{}: no dataset {}", ctx_, path));
+    return it->second.get();
+  }
+
+  std::string field_path(std::string_view name) const {
+    for (auto f : kFieldNames)
+      if (f == name) return fmt::format("{}/{}/value", layout::kFields, name);
+    throw Error(fmt::format("{}: '{}' is not a field (fields: count, vx, vy, phi, sxx, sxy, syx, syy, ncoll)", ctx_, name));
+  }
+
+  void check_frame(std::int64_t frame) const {
+    if (frame < 0 || frame >= frames_)
+      throw Error(fmt::format("{}: frame {} is out of range (the file holds frames 0..{})", ctx_, frame, frames_ - 1));
+  }
+
+  std::int64_t trajectory_index(std::int64_t frame) const {
+    check_frame(frame);
+    auto it = std::lower_bound(traj_frames_.begin(), traj_frames_.end(), frame);
+    if (it == traj_frames_.end() || *it != frame)
+      throw Error(fmt::format("{}: frame {} has no stored positions (every {}th frame is stored)", ctx_, frame,
+                              scene_.trajectory_every));
+    return it - traj_frames_.begin();
+  }
+
+  std::vector<Vec2> read_vectors(const char* element, std::int64_t frame) const {
+    std::int64_t k = trajectory_index(frame);
+    std::vector<float> raw(2 * static_cast<std::size_t>(n_));
+    h5::read_rows(dataset(fmt::format("{}/value", element)), H5T_NATIVE_FLOAT, k, 1, raw.data(), ctx_);
+    std::vector<Vec2> out(static_cast<std::size_t>(n_));
+    for (std::size_t i = 0; i < out.size(); ++i) out[i] = {raw[2 * i], raw[2 * i + 1]};
+    return out;
+  }
+
+  // Index into pair_steps_ of `frame`, or -1.
+  std::int64_t pair_index(std::int64_t frame) const {
+    auto it = std::lower_bound(pair_steps_.begin(), pair_steps_.end(), frame);
+    return (it == pair_steps_.end() || *it != frame) ? -1 : it - pair_steps_.begin();
+  }
+
+ private:
+  void open_file() {
+    std::error_code ec;
+    if (!fs::exists(path_, ec)) {
+      fs::path part = path_.string() + ".part";
+      if (fs::exists(part, ec))
+        throw Error(fmt::format("{}: no such file (an unfinished run left {})", ctx_, part.string()));
+      throw Error(fmt::format("{}: no such file", ctx_));
+    }
+    char sig[8] = {};
+    std::ifstream(path_, std::ios::binary).read(sig, 8);
+    if (std::memcmp(sig, "\x89HDF\r\n\x1a\n", 8) != 0)
+      throw Error(fmt::format("{}: not a hopperflow run file (not an HDF5 file)", ctx_));
+    hid_t f = H5Fopen(path_.string().c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (f < 0) {
+      std::string why = h5::last_error();
+      throw Error(fmt::format("{}: damaged or truncated HDF5 file, cannot open it{}", ctx_,
+                              why.empty() ? "" : " (" + why + ")"));
+    }
+    file_ = Handle(f);
+  }
+
+  void check_format() {
+    hid_t f = file_.get();
+    if (!h5::exists(f, "/h5md")) throw Error(fmt::format("{}: not an H5MD file (no /h5md group)", ctx_));
+    Handle h5md(H5Gopen2(f, "/h5md", H5P_DEFAULT));
+    auto version = h5::read_attr_ints(h5md.get(), "version", ctx_ + ": /h5md");
+    if (version.size() != 2 || version[0] != 1)
+      throw Error(fmt::format("{}: unsupported H5MD version (need 1.x)", ctx_));
+    if (!h5::exists(f, layout::kStatus))
+      throw Error(fmt::format("{}: not a hopperflow run file (no {})", ctx_, layout::kStatus));
+    Handle st(H5Gopen2(f, layout::kStatus, H5P_DEFAULT));
+    std::string sctx = fmt::format("{}: {}", ctx_, layout::kStatus);
+    if (!h5::has_attr(st.get(), "format") ||
+        h5::read_attr_string(st.get(), "format", sctx) != layout::kFormat)
+      throw Error(fmt::format("{}: not a hopperflow run file ({} has no format = \"{}\")", ctx_, layout::kStatus,
+                              layout::kFormat));
+    auto fv = h5::read_attr_int(st.get(), "format_version", sctx);
+    if (fv != layout::kFormatVersion)
+      throw Error(fmt::format("{}: run file format version {} is not supported (this hopperflow reads {})", ctx_, fv,
+                              layout::kFormatVersion));
+    status_.complete = h5::read_attr_int(st.get(), "complete", sctx) != 0;
+    status_.frames = h5::read_attr_int(st.get(), "frames", sctx);
+    status_.sim_time = h5::read_attr_double(st.get(), "sim_time", sctx);
+    status_.events = static_cast<std::uint64_t>(h5::read_attr_int(st.get(), "events", sctx));
+    status_.collisions = static_cast<std::uint64_t>(h5::read_attr_int(st.get(), "collisions", sctx));
+    status_.wall_seconds = h5::read_attr_double(st.get(), "wall_seconds", sctx);
+    status_.stop_reason = h5::read_attr_string(st.get(), "stop_reason", sctx);
+  }
+
+  void read_parameters() {
+    if (!h5::exists(file_.get(), layout::kSceneToml))
+      throw Error(fmt::format("{}: missing {}", ctx_, layout::kSceneToml));
+    std::string text = h5::read_string_dataset(file_.get(), layout::kSceneToml, ctx_);
+    scene_ = scene::parse_scene_text(text, fmt::format("{}:{}", ctx_, layout::kSceneToml));
+    grid_ = FieldGrid::make(scene_.field_box, scene_.width, scene_.height);
+  }
+
+  // Opens a dataset, checks its trailing dimensions, returns its row count.
+  hsize_t open_dataset(const std::string& path, const std::vector<hsize_t>& row_dims) {
+    if (!h5::exists(file_.get(), path)) throw Error(fmt::format("{}: not a complete run file layout: missing {}", ctx_, path));
+    Handle d(h5::check(H5Dopen2(file_.get(), path.c_str(), H5P_DEFAULT), ctx_, fmt::format("cannot open {}", path)));
+    auto dims = h5::dataset_dims(d.get(), ctx_);
+    bool ok = dims.size() == row_dims.size() + 1 && std::equal(row_dims.begin(), row_dims.end(), dims.begin() + 1);
+    if (!ok) {
+      std::string want = "[n]", got = "[";
+      for (auto r : row_dims) want += fmt::format("[{}]", r);
+      for (std::size_t k = 0; k < dims.size(); ++k) got += fmt::format("{}{}", k ? "][" : "", dims[k]);
+      throw Error(fmt::format("{}: {} has shape {}], expected {}", ctx_, path, got, want));
+    }
+    datasets_.emplace(path, std::move(d));
+    return dims[0];
+  }
+
+  template <class T>
+  std::vector<T> read_all(const std::string& path, hid_t mem_type, hsize_t rows) {
+    std::vector<T> v(rows);
+    h5::read_rows(dataset(path), mem_type, 0, rows, v.data(), ctx_);
+    return v;
+  }
+
+  void read_layout() {
+    const hsize_t ny = grid_.ny, nx = grid_.nx;
+    n_ = static_cast<std::int64_t>(open_dataset(layout::kRadius, {}));
+    const hsize_t n = static_cast<hsize_t>(n_);
+    if (open_dataset(layout::kSpecies, {}) != n)
+      throw Error(fmt::format("{}: {} and {} differ in length", ctx_, layout::kSpecies, layout::kRadius));
+    if (n_ != scene_.n)
+      throw Error(fmt::format("{}: {} holds {} disks but the scene says particles.n = {}", ctx_, layout::kRadius, n_, scene_.n));
+    radius_ = read_all<double>(layout::kRadius, H5T_NATIVE_DOUBLE, n);
+    species_ = read_all<int>(layout::kSpecies, H5T_NATIVE_INT, n);
+
+    if (h5::exists(file_.get(), layout::kFields)) {
+      Handle g(H5Gopen2(file_.get(), layout::kFields, H5P_DEFAULT));
+      auto fnx = h5::read_attr_int(g.get(), "nx", ctx_), fny = h5::read_attr_int(g.get(), "ny", ctx_);
+      if (fnx != grid_.nx || fny != grid_.ny)
+        throw Error(fmt::format("{}: {} is {}x{} but the scene gives a {}x{} grid", ctx_, layout::kFields, fnx, fny,
+                                grid_.nx, grid_.ny));
+    }
+
+    // Every per-frame dataset: the stored frame count is the smallest extent.
+    std::vector<std::pair<std::string, hsize_t>> per_frame;
+    std::string steps = fmt::format("{}/step", layout::kCollisions), times = fmt::format("{}/time", layout::kCollisions);
+    per_frame.emplace_back(steps, open_dataset(steps, {}));
+    per_frame.emplace_back(times, open_dataset(times, {}));
+    std::string coll = fmt::format("{}/value", layout::kCollisions);
+    per_frame.emplace_back(coll, open_dataset(coll, {n}));
+    for (auto name : layout::kSeriesNames) {
+      std::string p = fmt::format("{}/{}/value", layout::kObservables, name);
+      per_frame.emplace_back(p, open_dataset(p, {}));
+    }
+    std::string stress = fmt::format("{}/value", layout::kSystemStress);
+    per_frame.emplace_back(stress, open_dataset(stress, {4}));
+    for (auto name : kFieldNames) {
+      std::string p = field_path(name);
+      per_frame.emplace_back(p, open_dataset(p, {ny, nx}));
+    }
+    hsize_t stored = per_frame.front().second;
+    for (const auto& [p, rows] : per_frame) stored = std::min(stored, rows);
+    if (status_.complete) {
+      for (const auto& [p, rows] : per_frame)
+        if (rows < static_cast<hsize_t>(status_.frames))
+          throw Error(fmt::format("{}: truncated: {} has {} frames, status says {}", ctx_,
+                                  p.substr(0, p.size() - (p.ends_with("/value") ? 6 : 0)), rows, status_.frames));
+      stored = static_cast<hsize_t>(status_.frames);
+    }
+    frames_ = static_cast<std::int64_t>(stored);
+    frame_times_ = read_all<double>(times, H5T_NATIVE_DOUBLE, stored);
+
+    // Trajectory frames: those whose step, position and velocity rows are all stored.
+    std::string tstep = fmt::format("{}/step", layout::kPosition);
+    hsize_t nt = open_dataset(tstep, {});
+    nt = std::min(nt, open_dataset(fmt::format("{}/value", layout::kPosition), {n, 2}));
+    nt = std::min(nt, open_dataset(fmt::format("{}/value", layout::kVelocity), {n, 2}));
+    traj_frames_ = read_all<std::int64_t>(tstep, H5T_NATIVE_INT64, nt);
+    while (!traj_frames_.empty() && traj_frames_.back() >= frames_) traj_frames_.pop_back();
+
+    std::string pstep = fmt::format("{}/step", layout::kPairs), poff = fmt::format("{}/offset", layout::kPairs);
+    hsize_t np = open_dataset(pstep, {});
+    hsize_t noff = open_dataset(poff, {});
+    hsize_t rows = open_dataset(fmt::format("{}/value", layout::kPairs), {3});
+    if (noff == 0) throw Error(fmt::format("{}: {} is empty (it must start with 0)", ctx_, poff));
+    np = std::min(np, noff - 1);
+    pair_steps_ = read_all<std::int64_t>(pstep, H5T_NATIVE_INT64, np);
+    pair_offsets_ = read_all<std::int64_t>(poff, H5T_NATIVE_INT64, np + 1);
+    // Keep only pair frames whose rows are all stored and that lie within the stored frames.
+    while (!pair_steps_.empty() &&
+           (pair_steps_.back() >= frames_ || pair_offsets_[pair_steps_.size()] > static_cast<std::int64_t>(rows))) {
+      pair_steps_.pop_back();
+      pair_offsets_.pop_back();
+    }
+    if (status_.complete) {
+      auto expect = [&](std::int64_t every) { return every > 0 ? (frames_ + every - 1) / every : 0; };
+      auto have_t = static_cast<std::int64_t>(traj_frames_.size()), want_t = expect(scene_.trajectory_every);
+      if (have_t < want_t)
+        throw Error(fmt::format("{}: truncated: {} has {} frames, status implies {}", ctx_, layout::kPosition, have_t, want_t));
+      auto have_p = static_cast<std::int64_t>(pair_steps_.size()), want_p = expect(scene_.pairs_every);
+      if (have_p < want_p)
+        throw Error(fmt::format("{}: truncated: {} has {} frames, status implies {}", ctx_, layout::kPairs, have_p, want_p));
+    }
+  }
+};
+
+RunReader::RunReader(const fs::path& path) : impl_(std::make_unique<RunReaderImpl>(path)) {}
+RunReader::~RunReader() = default;
+RunReader::RunReader(RunReader&&) noexcept = default;
+
+const fs::path& RunReader::path() const { return impl_->path_; }
+const SceneDesc& RunReader::scene() const { return impl_->scene_; }
+const RunStatus& RunReader::status() const { return impl_->status_; }
+const FieldGrid& RunReader::grid() const { return impl_->grid_; }
+std::int64_t RunReader::frame_count() const { return impl_->frames_; }
+std::int64_t RunReader::particle_count() const { return impl_->n_; }
+const std::vector<double>& RunReader::frame_times() const { return impl_->frame_times_; }
+double RunReader::tau() const { return impl_->scene_.tau; }
+const std::vector<double>& RunReader::radius() const { return impl_->radius_; }
+const std::vector<int>& RunReader::species() const { return impl_->species_; }
+const std::vector<std::int64_t>& RunReader::trajectory_frames() const { return impl_->traj_frames_; }
+
+std::vector<float> RunReader::read_field(std::string_view name, std::int64_t first, std::int64_t count) const {
+  std::string p = impl_->field_path(name);
+  if (first < 0 || count < 0 || first + count > impl_->frames_)
+    throw Error(fmt::format("{}: field frames [{}, {}) out of range (the file holds {} frames)", impl_->ctx_, first,
+                            first + count, impl_->frames_));
+  std::vector<float> out(static_cast<std::size_t>(count) * impl_->grid_.size());
+  h5::read_rows(impl_->dataset(p), H5T_NATIVE_FLOAT, first, count, out.data(), impl_->ctx_);
+  return out;
+}
+
+std::vector<Vec2> RunReader::read_positions(std::int64_t frame) const {
+  return impl_->read_vectors(layout::kPosition, frame);
+}
+std::vector<Vec2> RunReader::read_velocities(std::int64_t frame) const {
+  return impl_->read_vectors(layout::kVelocity, frame);
+}
+
+std::vector<std::uint32_t> RunReader::read_collisions(std::int64_t frame) const {
+  impl_->check_frame(frame);
+  std::vector<std::uint32_t> out(static_cast<std::size_t>(impl_->n_));
+  h5::read_rows(impl_->dataset(fmt::format("{}/value", layout::kCollisions)), H5T_NATIVE_UINT32, frame, 1, out.data(),
+                impl_->ctx_);
+  return out;
+}
+
+bool RunReader::has_pairs(std::int64_t frame) const { return impl_->pair_index(frame) >= 0; }
+
+std::vector<PairCount> RunReader::read_pairs(std::int64_t frame) const {
+  impl_->check_frame(frame);
+  std::int64_t k = impl_->pair_index(frame);
+  if (k < 0) return {};
+  std::int64_t a = impl_->pair_offsets_[k], b = impl_->pair_offsets_[k + 1];
+  std::vector<std::uint32_t> raw(3 * static_cast<std::size_t>(b - a));
+  h5::read_rows(impl_->dataset(fmt::format("{}/value", layout::kPairs)), H5T_NATIVE_UINT32, a, b - a, raw.data(),
+                impl_->ctx_);
+  std::vector<PairCount> out(static_cast<std::size_t>(b - a));
+  for (std::size_t r = 0; r < out.size(); ++r) out[r] = {raw[3 * r], raw[3 * r + 1], raw[3 * r + 2]};
+  return out;
+}
+
+std::vector<double> RunReader::read_series(std::string_view name) const {
+  for (auto s : layout::kSeriesNames) {
+    if (s != name) continue;
+    std::vector<double> out(static_cast<std::size_t>(impl_->frames_));
+    h5::read_rows(impl_->dataset(fmt::format("{}/{}/value", layout::kObservables, name)), H5T_NATIVE_DOUBLE, 0,
+                  impl_->frames_, out.data(), impl_->ctx_);
+    return out;
+  }
+  throw Error(fmt::format("{}: '{}' is not a stored series", impl_->ctx_, name));
+}
+
+std::vector<double> RunReader::read_system_stress() const {
+  std::vector<double> out(4 * static_cast<std::size_t>(impl_->frames_));
+  h5::read_rows(impl_->dataset(fmt::format("{}/value", layout::kSystemStress)), H5T_NATIVE_DOUBLE, 0, impl_->frames_,
+                out.data(), impl_->ctx_);
+  return out;
+}
+
+Frame RunReader::read_frame(std::int64_t frame) const {
+  impl_->check_frame(frame);
+  Frame f;
+  f.index = frame;
+  f.time = impl_->frame_times_[frame];
+  f.tau = impl_->scene_.tau;
+  f.grid = impl_->grid_;
+  if (std::binary_search(impl_->traj_frames_.begin(), impl_->traj_frames_.end(), frame)) {
+    f.position = read_positions(frame);
+    f.velocity = read_velocities(frame);
+  }
+  f.collisions = read_collisions(frame);
+  f.pairs = read_pairs(frame);
+  std::vector<double>* fields[] = {&f.fields.count, &f.fields.vx,  &f.fields.vy,  &f.fields.phi, &f.fields.sxx,
+                                   &f.fields.sxy,   &f.fields.syx, &f.fields.syy, &f.fields.ncoll};
+  for (std::size_t k = 0; k < std::size(kFieldNames); ++k) {
+    auto v = read_field(kFieldNames[k], frame, 1);
+    fields[k]->assign(v.begin(), v.end());
+  }
+  double values[std::size(layout::kSeriesNames)];
+  for (std::size_t k = 0; k < std::size(layout::kSeriesNames); ++k)
+    h5::read_rows(impl_->dataset(fmt::format("{}/{}/value", layout::kObservables, layout::kSeriesNames[k])),
+                  H5T_NATIVE_DOUBLE, frame, 1, &values[k], impl_->ctx_);
+  Diagnostics& d = f.diag;
+  d.kinetic_energy = values[0];
+  d.potential_energy = values[1];
+  d.events = static_cast<std::uint64_t>(values[2]);
+  d.collisions = static_cast<std::uint64_t>(values[3]);
+  d.wall_collisions = static_cast<std::uint64_t>(values[4]);
+  d.exits = static_cast<std::uint64_t>(values[5]);
+  d.reflections = static_cast<std::uint64_t>(values[6]);
+  d.reinsertions = static_cast<std::uint64_t>(values[7]);
+  d.window_collisions = static_cast<std::uint64_t>(values[8]);
+  h5::read_rows(impl_->dataset(fmt::format("{}/value", layout::kSystemStress)), H5T_NATIVE_DOUBLE, frame, 1, d.stress,
+                impl_->ctx_);
+  return f;
+}
+
+}  // namespace hopperflow::io

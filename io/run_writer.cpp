@@ -1,0 +1,401 @@
+// RunWriter: Frames -> H5MD run file (layout: io/RUNFILE.md).
+#include "io/run_writer.h"
+
+#include <fmt/core.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <system_error>
+
+#include "core/error.h"
+#include "io/h5.h"
+#include "io/layout.h"
+#include "scene/scene_values.h"
+
+namespace hopperflow::io {
+namespace fs = std::filesystem;
+using h5::Handle;
+
+namespace {
+
+// An extendible dataset [rows][row_dims...] that buffers appended rows and
+// writes them in blocks (one HDF5 write per block, not per frame).
+class AppendColumn {
+ public:
+  AppendColumn() = default;
+  AppendColumn(hid_t parent, const char* name, hid_t mem_type, hid_t file_type,
+               std::vector<hsize_t> row_dims, const std::string& ctx)
+      : mem_type_(mem_type), row_dims_(std::move(row_dims)), ctx_(ctx) {
+    elem_size_ = H5Tget_size(mem_type);
+    row_elems_ = 1;
+    for (auto d : row_dims_) row_elems_ *= d;
+    std::vector<hsize_t> dims{0}, max{H5S_UNLIMITED}, chunk{1};
+    dims.insert(dims.end(), row_dims_.begin(), row_dims_.end());
+    max.insert(max.end(), row_dims_.begin(), row_dims_.end());
+    // Chunk: as many whole rows as fit in kChunkBytes; split a row that alone is larger.
+    std::size_t row_bytes = std::max<std::size_t>(row_elems_ * elem_size_, 1);
+    chunk[0] = std::clamp<hsize_t>(layout::kChunkBytes / row_bytes, 1, 4096);
+    std::size_t inner_bytes = elem_size_;
+    for (std::size_t k = row_dims_.size(); k-- > 0;) {
+      hsize_t fit = std::max<hsize_t>(1, layout::kChunkBytes / inner_bytes);
+      chunk.insert(chunk.begin() + 1, std::clamp<hsize_t>(row_dims_[k], 1, fit));
+      inner_bytes *= chunk[1];
+    }
+    Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), max.data()));
+    Handle dcpl(H5Pcreate(H5P_DATASET_CREATE));
+    H5Pset_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data());
+    H5Pset_shuffle(dcpl.get());
+    H5Pset_deflate(dcpl.get(), layout::kDeflateLevel);
+    H5Pset_obj_track_times(dcpl.get(), false);
+    dset_ = Handle(h5::check(H5Dcreate2(parent, name, file_type, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
+                             ctx_, fmt::format("cannot create dataset {}", name)));
+  }
+
+  void append(const void* rows, std::size_t n_rows) {
+    const char* p = static_cast<const char*>(rows);
+    buffer_.insert(buffer_.end(), p, p + n_rows * row_elems_ * elem_size_);
+    buffered_ += n_rows;
+    if (buffer_.size() > 8 * layout::kChunkBytes) flush();
+  }
+  template <class T>
+  void append_value(T v) { append(&v, 1); }
+
+  void flush() {
+    if (buffered_ == 0) return;
+    std::vector<hsize_t> dims{written_ + buffered_}, start{written_}, count{buffered_};
+    dims.insert(dims.end(), row_dims_.begin(), row_dims_.end());
+    count.insert(count.end(), row_dims_.begin(), row_dims_.end());
+    start.resize(dims.size(), 0);
+    h5::check_status(H5Dset_extent(dset_.get(), dims.data()), ctx_, "cannot extend a dataset (disk full?)");
+    Handle file_space(H5Dget_space(dset_.get()));
+    H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr);
+    Handle mem_space(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr));
+    h5::check_status(H5Dwrite(dset_.get(), mem_type_, mem_space.get(), file_space.get(), H5P_DEFAULT, buffer_.data()),
+                     ctx_, "cannot write (disk full?)");
+    written_ += buffered_;
+    buffered_ = 0;
+    buffer_.clear();
+  }
+  hid_t id() const { return dset_.get(); }
+
+ private:
+  Handle dset_;
+  hid_t mem_type_ = H5I_INVALID_HID;
+  std::vector<hsize_t> row_dims_;
+  std::size_t elem_size_ = 0, row_elems_ = 0;
+  std::vector<char> buffer_;
+  hsize_t written_ = 0, buffered_ = 0;
+  std::string ctx_;
+};
+
+// One H5MD time-dependent element: group with value, and step/time either
+// owned or hard links to another element's (same frames).
+struct Element {
+  Handle group;
+  AppendColumn value;
+};
+
+}  // namespace
+
+class RunWriterImpl {
+ public:
+  RunWriterImpl(const fs::path& path, const SceneDesc& scene, const std::vector<double>& radius,
+                const std::vector<int>& species)
+      : path_(path), part_(path.string() + ".part"), scene_(scene), ctx_(part_.string()),
+        n_(radius.size()), grid_(FieldGrid::make(scene.field_box, scene.width, scene.height)) {
+    h5::silence_errors();
+    if (species.size() != radius.size())
+      throw Error(fmt::format("{}: {} radii but {} species", ctx_, radius.size(), species.size()));
+    prepare_path();
+    Handle fcpl(H5Pcreate(H5P_FILE_CREATE));
+    file_ = Handle(h5::check(H5Fcreate(part_.string().c_str(), H5F_ACC_TRUNC, fcpl.get(), H5P_DEFAULT), ctx_,
+                             "cannot create run file"));
+    write_header(radius, species);
+    create_elements();
+    write_status(false, RunStatus{});
+    H5Fflush(file_.get(), H5F_SCOPE_GLOBAL);
+  }
+
+  ~RunWriterImpl() {
+    if (!file_) return;
+    try {
+      RunStatus st;
+      st.stop_reason = "writer closed before the run finished";
+      close_incomplete(st);
+    } catch (...) {  // a destructor must not throw; the .part stays as last flushed
+    }
+  }
+
+  void append(const Frame& f) {
+    if (!file_) throw Error(fmt::format("{}: append after the run file was closed", ctx_));
+    if (f.index != frames_)
+      throw Error(fmt::format("{}: frame {} appended, expected frame {}", ctx_, f.index, frames_));
+    if (f.collisions.size() != n_ || f.grid.nx != grid_.nx || f.grid.ny != grid_.ny)
+      throw Error(fmt::format("{}: frame {} has {} disks and a {}x{} grid, the run has {} and {}x{}", ctx_, f.index,
+                              f.collisions.size(), f.grid.nx, f.grid.ny, n_, grid_.nx, grid_.ny));
+    frame_step_.append_value<std::int64_t>(f.index);
+    frame_time_.append_value<double>(f.time);
+    collisions_.value.append(f.collisions.data(), 1);
+
+    const Diagnostics& d = f.diag;
+    const double series[] = {d.kinetic_energy,
+                             d.potential_energy,
+                             static_cast<double>(d.events),
+                             static_cast<double>(d.collisions),
+                             static_cast<double>(d.wall_collisions),
+                             static_cast<double>(d.exits),
+                             static_cast<double>(d.reflections),
+                             static_cast<double>(d.reinsertions),
+                             static_cast<double>(d.window_collisions)};
+    for (std::size_t k = 0; k < series_.size(); ++k) series_[k].value.append_value(series[k]);
+    stress_.value.append(d.stress, 1);
+
+    const std::vector<double>* fields[] = {&f.fields.count, &f.fields.vx,  &f.fields.vy,
+                                           &f.fields.phi,   &f.fields.sxx, &f.fields.sxy,
+                                           &f.fields.syx,   &f.fields.syy, &f.fields.ncoll};
+    for (std::size_t k = 0; k < fields_.size(); ++k) {
+      if (fields[k]->size() != grid_.size())
+        throw Error(fmt::format("{}: frame {}: field {} has {} values, grid has {}", ctx_, f.index,
+                                kFieldNames[k], fields[k]->size(), grid_.size()));
+      scratch_.assign(fields[k]->begin(), fields[k]->end());
+      fields_[k].value.append(scratch_.data(), 1);
+    }
+
+    if (f.index % scene_.trajectory_every == 0) append_trajectory(f);
+    if (scene_.pairs_every > 0 && f.index % scene_.pairs_every == 0) append_pairs(f);
+
+    ++frames_;
+    last_ = {f.time + f.tau, d.events, d.collisions};
+    if (frames_ % layout::kFlushEveryFrames == 0) flush();
+  }
+
+  void finish(const RunStatus& status) {
+    if (!file_) throw Error(fmt::format("{}: finish after the run file was closed", ctx_));
+    close_with(status, true);
+    std::error_code ec;
+    fs::rename(part_, path_, ec);
+    if (ec) throw Error(fmt::format("{}: cannot rename to {}: {}", ctx_, path_.string(), ec.message()));
+  }
+
+  void close_incomplete(const RunStatus& status) {
+    if (file_) close_with(status, false);
+  }
+
+  const fs::path& temp_path() const { return part_; }
+
+ private:
+  void prepare_path() {
+    if (path_.empty()) throw Error("run file: empty output path");
+    std::error_code ec;
+    if (fs::is_directory(path_, ec))
+      throw Error(fmt::format("{}: is a directory, not a run file path", path_.string()));
+    fs::path dir = path_.parent_path();
+    if (!dir.empty() && !fs::exists(dir, ec)) {
+      fs::create_directories(dir, ec);
+      if (ec) throw Error(fmt::format("{}: cannot create directory {}: {}", path_.string(), dir.string(), ec.message()));
+    }
+  }
+
+  void write_header(const std::vector<double>& radius, const std::vector<int>& species) {
+    hid_t f = file_.get();
+    {
+      Handle h5md = h5::create_group(f, "h5md", ctx_);
+      h5::write_attr(h5md.get(), "version", std::vector<int>{1, 1}, ctx_);
+      Handle author = h5::create_group(h5md.get(), "author", ctx_);
+      const char* user = std::getenv("USER");
+      h5::write_attr(author.get(), "name", std::string_view(user ? user : "unknown"), ctx_);
+      Handle creator = h5::create_group(h5md.get(), "creator", ctx_);
+      h5::write_attr(creator.get(), "name", std::string_view("hopperflow"), ctx_);
+      h5::write_attr(creator.get(), "version", std::string_view("0.1.0"), ctx_);
+    }
+    Handle particles_root = h5::create_group(f, "particles", ctx_);
+    Handle particles = h5::create_group(particles_root.get(), "hopper", ctx_);
+    {
+      Handle box = h5::create_group(particles.get(), "box", ctx_);
+      h5::write_attr(box.get(), "dimension", 2, ctx_);
+      h5::write_attr(box.get(), "boundary",
+                     std::vector<std::string>{scene_.periodic_x ? "periodic" : "none",
+                                              scene_.periodic_y ? "periodic" : "none"},
+                     ctx_);
+      double edges[2] = {scene_.width, scene_.height};
+      h5::write_dataset(box.get(), "edges", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {2}, edges, ctx_);
+    }
+    h5::write_dataset(particles.get(), "radius", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {n_}, radius.data(), ctx_);
+    h5::write_dataset(particles.get(), "species", H5T_NATIVE_INT, H5T_STD_I32LE, {n_}, species.data(), ctx_);
+
+    Handle params = h5::create_group(f, "parameters", ctx_);
+    h5::write_attr(params.get(), "seed", static_cast<std::uint64_t>(scene_.seed), ctx_);
+    std::string text = scene_.toml_text.empty() ? scene::scene_to_toml(scene_) : scene_.toml_text;
+    h5::write_string_dataset(params.get(), "scene_toml", text, ctx_);
+    Handle values = h5::create_group(params.get(), "scene", ctx_);
+    for (const auto& [key, value] : scene::scene_values(scene_)) {
+      const char* k = key.c_str();
+      std::visit([&](const auto& v) {
+        using T = std::decay_t<decltype(v)>;
+        if constexpr (std::is_same_v<T, bool>) h5::write_attr(values.get(), k, int{v}, ctx_);
+        else if constexpr (std::is_same_v<T, std::string>) h5::write_attr(values.get(), k, std::string_view(v), ctx_);
+        else h5::write_attr(values.get(), k, v, ctx_);
+      }, value);
+    }
+    h5::create_group(params.get(), "status", ctx_);
+  }
+
+  Element make_element(const char* group_path, hid_t mem, hid_t file_type, std::vector<hsize_t> row_dims,
+                       const char* steps_from) {
+    Element e;
+    e.group = h5::create_group(file_.get(), group_path, ctx_);
+    e.value = AppendColumn(e.group.get(), "value", mem, file_type, std::move(row_dims), ctx_);
+    if (steps_from) {
+      std::string from(steps_from);
+      h5::check_status(H5Lcreate_hard(file_.get(), (from + "/step").c_str(), e.group.get(), "step", H5P_DEFAULT, H5P_DEFAULT),
+                       ctx_, "cannot link step");
+      h5::check_status(H5Lcreate_hard(file_.get(), (from + "/time").c_str(), e.group.get(), "time", H5P_DEFAULT, H5P_DEFAULT),
+                       ctx_, "cannot link time");
+    }
+    return e;
+  }
+
+  void create_elements() {
+    const hsize_t n = n_, ny = grid_.ny, nx = grid_.nx;
+    // Per-frame step/time live in the collisions element; every per-frame element links to them.
+    collisions_ = make_element(layout::kCollisions, H5T_NATIVE_UINT32, H5T_STD_U32LE, {n}, nullptr);
+    frame_step_ = AppendColumn(collisions_.group.get(), "step", H5T_NATIVE_INT64, H5T_STD_I64LE, {}, ctx_);
+    frame_time_ = AppendColumn(collisions_.group.get(), "time", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {}, ctx_);
+
+    position_ = make_element(layout::kPosition, H5T_NATIVE_FLOAT, H5T_IEEE_F32LE, {n, 2}, nullptr);
+    traj_step_ = AppendColumn(position_.group.get(), "step", H5T_NATIVE_INT64, H5T_STD_I64LE, {}, ctx_);
+    traj_time_ = AppendColumn(position_.group.get(), "time", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {}, ctx_);
+    velocity_ = make_element(layout::kVelocity, H5T_NATIVE_FLOAT, H5T_IEEE_F32LE, {n, 2}, layout::kPosition);
+
+    Handle obs = h5::create_group(file_.get(), layout::kObservables, ctx_);
+    for (auto name : layout::kSeriesNames) {
+      std::string p = fmt::format("{}/{}", layout::kObservables, name);
+      series_.push_back(make_element(p.c_str(), H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {}, layout::kCollisions));
+    }
+    stress_ = make_element(layout::kSystemStress, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {4}, layout::kCollisions);
+
+    Handle fields = h5::create_group(file_.get(), layout::kFields, ctx_);
+    h5::write_attr(fields.get(), "box", grid_.box, ctx_);
+    h5::write_attr(fields.get(), "nx", std::int64_t{grid_.nx}, ctx_);
+    h5::write_attr(fields.get(), "ny", std::int64_t{grid_.ny}, ctx_);
+    h5::write_attr(fields.get(), "width", grid_.width, ctx_);
+    h5::write_attr(fields.get(), "height", grid_.height, ctx_);
+    for (auto name : kFieldNames) {
+      std::string p = fmt::format("{}/{}", layout::kFields, name);
+      fields_.push_back(make_element(p.c_str(), H5T_NATIVE_FLOAT, H5T_IEEE_F32LE, {ny, nx}, layout::kCollisions));
+    }
+
+    pairs_group_ = h5::create_group(file_.get(), layout::kPairs, ctx_);
+    pair_step_ = AppendColumn(pairs_group_.get(), "step", H5T_NATIVE_INT64, H5T_STD_I64LE, {}, ctx_);
+    pair_offset_ = AppendColumn(pairs_group_.get(), "offset", H5T_NATIVE_INT64, H5T_STD_I64LE, {}, ctx_);
+    pair_value_ = AppendColumn(pairs_group_.get(), "value", H5T_NATIVE_UINT32, H5T_STD_U32LE, {3}, ctx_);
+    pair_offset_.append_value<std::int64_t>(0);
+  }
+
+  void append_trajectory(const Frame& f) {
+    if (f.position.size() != n_ || f.velocity.size() != n_)
+      throw Error(fmt::format("{}: trajectory frame {} has {} positions and {} velocities for {} disks", ctx_, f.index,
+                              f.position.size(), f.velocity.size(), n_));
+    for (auto [src, dst] : {std::pair{&f.position, &position_}, std::pair{&f.velocity, &velocity_}}) {
+      scratch_.resize(2 * n_);
+      for (std::size_t i = 0; i < n_; ++i) {
+        scratch_[2 * i] = static_cast<float>((*src)[i].x);
+        scratch_[2 * i + 1] = static_cast<float>((*src)[i].y);
+      }
+      dst->value.append(scratch_.data(), 1);
+    }
+    traj_step_.append_value<std::int64_t>(f.index);
+    traj_time_.append_value<double>(f.time);
+  }
+
+  void append_pairs(const Frame& f) {
+    pair_rows_.clear();
+    for (const auto& p : f.pairs) pair_rows_.insert(pair_rows_.end(), {p.i, p.j, p.count});
+    pair_value_.append(pair_rows_.data(), f.pairs.size());
+    pair_total_ += static_cast<std::int64_t>(f.pairs.size());
+    pair_step_.append_value<std::int64_t>(f.index);
+    pair_offset_.append_value<std::int64_t>(pair_total_);
+  }
+
+  void flush_columns() {
+    for (AppendColumn* c : {&frame_step_, &frame_time_, &collisions_.value, &position_.value, &velocity_.value,
+                            &traj_step_, &traj_time_, &stress_.value, &pair_step_, &pair_offset_, &pair_value_})
+      c->flush();
+    for (auto& e : series_) e.value.flush();
+    for (auto& e : fields_) e.value.flush();
+  }
+
+  void flush() {
+    flush_columns();
+    RunStatus st;
+    st.frames = frames_;
+    st.sim_time = last_.sim_time;
+    st.events = last_.events;
+    st.collisions = last_.collisions;
+    st.stop_reason = "running (or killed)";
+    write_status(false, st);
+    H5Fflush(file_.get(), H5F_SCOPE_GLOBAL);
+  }
+
+  void write_status(bool complete, const RunStatus& st) {
+    Handle g(h5::check(H5Gopen2(file_.get(), layout::kStatus, H5P_DEFAULT), ctx_, "cannot open status"));
+    hid_t id = g.get();
+    h5::write_attr(id, "format", layout::kFormat, ctx_);
+    h5::write_attr(id, "format_version", layout::kFormatVersion, ctx_);
+    h5::write_attr(id, "complete", complete ? 1 : 0, ctx_);
+    h5::write_attr(id, "frames", frames_, ctx_);
+    h5::write_attr(id, "sim_time", st.sim_time, ctx_);
+    h5::write_attr(id, "events", st.events, ctx_);
+    h5::write_attr(id, "collisions", st.collisions, ctx_);
+    h5::write_attr(id, "wall_seconds", st.wall_seconds, ctx_);
+    h5::write_attr(id, "stop_reason", std::string_view(st.stop_reason), ctx_);
+  }
+
+  void close_with(RunStatus status, bool complete) {
+    flush_columns();
+    if (status.sim_time == 0 && frames_ > 0) status.sim_time = last_.sim_time;
+    if (status.events == 0) status.events = last_.events;
+    if (status.collisions == 0) status.collisions = last_.collisions;
+    write_status(complete, status);
+    // Close every object before the file so the file really closes.
+    collisions_ = {}, position_ = {}, velocity_ = {}, stress_ = {};
+    frame_step_ = {}, frame_time_ = {}, traj_step_ = {}, traj_time_ = {};
+    pair_step_ = {}, pair_offset_ = {}, pair_value_ = {};
+    series_.clear(), fields_.clear();
+    pairs_group_.reset();
+    h5::check_status(H5Fflush(file_.get(), H5F_SCOPE_GLOBAL), ctx_, "cannot flush (disk full?)");
+    file_.reset();
+  }
+
+  struct Last {
+    double sim_time = 0;
+    std::uint64_t events = 0, collisions = 0;
+  };
+
+  fs::path path_, part_;
+  SceneDesc scene_;
+  std::string ctx_;
+  std::size_t n_;
+  FieldGrid grid_;
+  Handle file_;
+  Element collisions_, position_, velocity_, stress_;
+  std::vector<Element> series_, fields_;
+  AppendColumn frame_step_, frame_time_, traj_step_, traj_time_;
+  Handle pairs_group_;
+  AppendColumn pair_step_, pair_offset_, pair_value_;
+  std::int64_t frames_ = 0, pair_total_ = 0;
+  Last last_;
+  std::vector<float> scratch_;
+  std::vector<std::uint32_t> pair_rows_;
+};
+
+RunWriter::RunWriter(const fs::path& path, const SceneDesc& scene, const std::vector<double>& radius,
+                     const std::vector<int>& species)
+    : impl_(std::make_unique<RunWriterImpl>(path, scene, radius, species)) {}
+RunWriter::~RunWriter() = default;
+void RunWriter::append(const Frame& frame) { impl_->append(frame); }
+void RunWriter::finish(const RunStatus& status) { impl_->finish(status); }
+void RunWriter::close_incomplete(const RunStatus& status) { impl_->close_incomplete(status); }
+fs::path RunWriter::temp_path() const { return impl_->temp_path(); }
+
+}  // namespace hopperflow::io
