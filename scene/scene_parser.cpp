@@ -344,8 +344,8 @@ class SceneReader {
     require(s.height > 0, "box.height", fmt::format("= {} must be > 0", s.height));
     double dmax = 0;
     for (const auto& sp : s.species) dmax = std::max(dmax, sp.diameter);
-    require(dmax < s.width, "particles.diameters", fmt::format("largest diameter {} does not fit in {}", dmax, show("box.width", s.width)));
-    require(dmax < s.height, "particles.diameters", fmt::format("largest diameter {} does not fit in {}", dmax, show("box.height", s.height)));
+    require(dmax < s.width, "box.width", fmt::format("= {} must be larger than the largest disk diameter {}", s.width, dmax));
+    require(dmax < s.height, "box.height", fmt::format("= {} must be larger than the largest disk diameter {}", s.height, dmax));
 
     if (s.base == BaseKind::Hopper && !s.periodic_y) {
       require(s.opening > 0, "hopper.opening", fmt::format("= {} must be > 0 for a hopper base (use hopper.base = \"closed\" for no outlet)", s.opening));
@@ -456,17 +456,18 @@ SceneDesc parse_scene_text(std::string_view text, std::string_view source_name,
   std::set<std::string> overridden;
   for (const auto& o : overrides) overridden.insert(apply_override(table, o, source));
 
-  SceneDesc s = SceneReader(table, source, overridden).read();
-  s.source_path = source;
-  if (overrides.empty()) {
-    s.toml_text = std::string(text);
-  } else {
+  std::string stored(text);
+  if (!overrides.empty()) {
     std::ostringstream out;
     out << "# " << source << " with";
     for (const auto& o : overrides) out << " --set " << o;
     out << "\n" << table << "\n";
-    s.toml_text = out.str();
+    stored = out.str();
   }
+  // Moved, not copied: a copied toml++ node forgets its source line.
+  SceneDesc s = SceneReader(std::move(table), source, overridden).read();
+  s.source_path = source;
+  s.toml_text = std::move(stored);
   return s;
 }
 
