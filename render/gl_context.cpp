@@ -1,0 +1,132 @@
+#include "render/gl_context.h"
+
+// render/gl.h first: it asks for the GL prototypes before osmesa.h pulls in gl.h.
+#include "render/gl.h"
+#include <GL/osmesa.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <fmt/core.h>
+#include <vector>
+
+#include "core/error.h"
+
+namespace hopperflow::render {
+
+struct GlContext::Impl {
+  int width = 0, height = 0, samples = 1;
+  OSMesaContext ctx = nullptr;
+  std::vector<std::uint8_t> buffer;  // OSMesa's colour buffer, bottom-up rows
+  GLuint msaa_fbo = 0, msaa_color = 0;
+  std::string renderer, version;
+};
+
+namespace {
+
+bool env_is_set(const char* name) {
+  const char* v = std::getenv(name);
+  return v && *v && std::strcmp(v, "0") != 0;
+}
+
+std::string gl_string(GLenum what) {
+  const auto* s = reinterpret_cast<const char*>(glGetString(what));
+  return s ? s : "";
+}
+
+}  // namespace
+
+GlContext::GlContext(int width, int height, GlOptions options) : impl_(std::make_unique<Impl>()) {
+  if (width <= 0 || height <= 0 || width > 16384 || height > 16384)
+    throw Error(fmt::format("GL context: size {}x{} is not in 1..16384", width, height));
+  // Mesa may pick softpipe where llvmpipe is available; ask for llvmpipe unless
+  // the user chose a driver.
+  setenv("GALLIUM_DRIVER", "llvmpipe", 0);
+  auto& m = *impl_;
+  m.width = width;
+  m.height = height;
+  const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 0, OSMESA_STENCIL_BITS, 0,
+                         OSMESA_ACCUM_BITS, 0, OSMESA_PROFILE, OSMESA_CORE_PROFILE,
+                         OSMESA_CONTEXT_MAJOR_VERSION, 3, OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
+  m.ctx = OSMesaCreateContextAttribs(attribs, nullptr);
+  if (!m.ctx) throw Error("GL context: OSMesaCreateContextAttribs failed (no OpenGL 3.3 core profile from OSMesa)");
+  m.buffer.assign(static_cast<std::size_t>(width) * height * 4, 0);
+  if (!OSMesaMakeCurrent(m.ctx, m.buffer.data(), GL_UNSIGNED_BYTE, width, height)) {
+    OSMesaDestroyContext(m.ctx);
+    throw Error(fmt::format("GL context: OSMesaMakeCurrent failed for {}x{}", width, height));
+  }
+  m.renderer = gl_string(GL_RENDERER);
+  m.version = gl_string(GL_VERSION);
+  if (m.renderer.find("llvmpipe") == std::string::npos && !env_is_set("HOPPER_ALLOW_SOFTPIPE")) {
+    const std::string r = m.renderer;
+    OSMesaDestroyContext(m.ctx);
+    m.ctx = nullptr;
+    throw Error(fmt::format(
+        "GL context: renderer is '{}', not llvmpipe; rendering would be very slow. Install Mesa's llvmpipe "
+        "(libosmesa6 built with LLVM), set GALLIUM_DRIVER=llvmpipe, or set HOPPER_ALLOW_SOFTPIPE=1 to accept it",
+        r));
+  }
+  m.samples = 1;
+  if (options.samples > 1) {
+    GLint max_samples = 1;
+    glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
+    m.samples = std::min(options.samples, static_cast<int>(max_samples));
+  }
+  if (m.samples > 1) {
+    glGenFramebuffers(1, &m.msaa_fbo);
+    glGenRenderbuffers(1, &m.msaa_color);
+    glBindRenderbuffer(GL_RENDERBUFFER, m.msaa_color);
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, m.samples, GL_RGBA8, width, height);
+    glBindFramebuffer(GL_FRAMEBUFFER, m.msaa_fbo);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, m.msaa_color);
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+      throw Error(fmt::format("GL context: {}x MSAA framebuffer is incomplete", m.samples));
+  }
+  bind_draw_framebuffer();
+  glViewport(0, 0, width, height);
+}
+
+GlContext::~GlContext() {
+  if (!impl_ || !impl_->ctx) return;
+  make_current();
+  if (impl_->msaa_fbo) glDeleteFramebuffers(1, &impl_->msaa_fbo);
+  if (impl_->msaa_color) glDeleteRenderbuffers(1, &impl_->msaa_color);
+  OSMesaDestroyContext(impl_->ctx);
+}
+
+int GlContext::width() const { return impl_->width; }
+int GlContext::height() const { return impl_->height; }
+int GlContext::samples() const { return impl_->samples; }
+const std::string& GlContext::renderer() const { return impl_->renderer; }
+const std::string& GlContext::version() const { return impl_->version; }
+
+void GlContext::make_current() {
+  if (!OSMesaMakeCurrent(impl_->ctx, impl_->buffer.data(), GL_UNSIGNED_BYTE, impl_->width, impl_->height))
+    throw Error("GL context: OSMesaMakeCurrent failed");
+}
+
+void GlContext::bind_draw_framebuffer() { glBindFramebuffer(GL_FRAMEBUFFER, impl_->msaa_fbo); }
+
+Image GlContext::read_pixels() {
+  Image img;
+  read_pixels(img);
+  return img;
+}
+
+void GlContext::read_pixels(Image& into) {
+  auto& m = *impl_;
+  if (m.msaa_fbo) {
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, m.msaa_fbo);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+    glBlitFramebuffer(0, 0, m.width, m.height, 0, 0, m.width, m.height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  }
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, m.width, m.height, GL_RGBA, GL_UNSIGNED_BYTE, m.buffer.data());
+  if (into.width != m.width || into.height != m.height) into = Image(m.width, m.height);
+  const std::size_t row = static_cast<std::size_t>(m.width) * 4;
+  for (int y = 0; y < m.height; ++y)
+    std::memcpy(&into.pixels[static_cast<std::size_t>(y) * row], &m.buffer[static_cast<std::size_t>(m.height - 1 - y) * row], row);
+  bind_draw_framebuffer();
+}
+
+}  // namespace hopperflow::render

@@ -1,0 +1,16 @@
+# Renderer tests. test_*.cpp: the renderer core (render_base); plot_*.cpp and
+# figures_*.cpp: the figure panels (globbed into their own executable so the
+# figures engineer can add files without editing this one).
+file(GLOB HOPPER_RENDER_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+add_executable(test_render ${HOPPER_RENDER_TESTS})
+target_link_libraries(test_render PRIVATE hopperflow::render_base PkgConfig::FFMPEG GTest::gtest_main)
+gtest_discover_tests(test_render DISCOVERY_TIMEOUT 60)
+
+file(GLOB HOPPER_FIGURE_TESTS CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/plot_*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/figures_*.cpp)
+if(HOPPER_FIGURE_TESTS)
+  add_executable(test_figures ${HOPPER_FIGURE_TESTS})
+  target_link_libraries(test_figures PRIVATE hopperflow::render GTest::gtest_main)
+  target_include_directories(test_figures PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  gtest_discover_tests(test_figures DISCOVERY_TIMEOUT 60)
+endif()
