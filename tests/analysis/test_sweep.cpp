@@ -1,0 +1,118 @@
+// Sweep fits on exact synthetic per-run results: A0, power laws, quadratics,
+// ensembles over seeds.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "analysis/results.h"
+
+namespace hopperflow::analysis {
+namespace {
+
+constexpr double kA0 = 2.2;
+
+// One run at opening A with exact laws; `shift` is added to v_flow so two
+// seeds of one opening average to the exact value.
+RunAnalysis fake_run(double A, std::uint64_t seed, double shift) {
+  RunAnalysis r;
+  r.path = "A" + std::to_string(A) + "_s" + std::to_string(seed) + ".h5";
+  r.scene_name = "paper";
+  r.tau = 0.05;
+  r.opening = A;
+  r.seed = seed;
+  const double v = 0.25 * (A - kA0);
+  r.v_flow = {v + shift, 0.01, {}};
+  r.flux = {10 * v, 0.1, {}};
+  const double x = 1 / v;
+  for (Quantity q : kQuantities) {
+    Autocorrelation a;
+    a.quantity = q;
+    const double tau = q == Quantity::sxy ? 0.8 * std::pow(A - kA0, -1.6) : 0.1 + 0.2 * x + 0.3 * x * x;
+    a.tau_01 = {tau, 0.01 * tau, {}};
+    r.autocorrelation.push_back(a);
+    for (Axis axis : {Axis::y, Axis::x}) {
+      SpatialCorrelation s;
+      s.quantity = q;
+      s.axis = axis;
+      const double lambda = q == Quantity::syy ? 3.0 * std::pow(A - kA0, -1.4) : 5.0 * std::pow(A - kA0, -1.3);
+      s.fixed_beta.converged = true;
+      s.fixed_beta.lambda = {lambda, 0.02 * lambda, {}};
+      s.y_1e = {2 * lambda, 0.1, {}};
+      r.spatial.push_back(s);
+    }
+  }
+  return r;
+}
+
+std::vector<RunAnalysis> sweep_runs() {
+  std::vector<RunAnalysis> runs;
+  for (double A : {6.0, 3.0, 5.0, 4.0, 3.5})  // out of order on purpose
+    for (std::uint64_t seed : {1u, 2u}) runs.push_back(fake_run(A, seed, seed == 1 ? 0.002 : -0.002));
+  return runs;
+}
+
+TEST(Sweep, EnsemblesAverageSeeds) {
+  const auto sw = analyze_sweep(sweep_runs());
+  ASSERT_EQ(sw.runs.size(), 10u);
+  ASSERT_EQ(sw.ensembles.size(), 5u);
+  EXPECT_DOUBLE_EQ(sw.ensembles.front().opening, 3.0);
+  EXPECT_DOUBLE_EQ(sw.ensembles.back().opening, 6.0);
+  for (std::size_t i = 1; i < sw.runs.size(); ++i) EXPECT_LE(sw.runs[i - 1].opening, sw.runs[i].opening);
+  const auto& e = sw.ensembles[1];  // A = 3.5
+  ASSERT_EQ(e.members.size(), 2u);
+  EXPECT_NEAR(e.v_flow.value, 0.25 * (3.5 - kA0), 1e-12);
+  EXPECT_NEAR(e.v_flow.error, 0.002, 1e-12);  // standard error of ±0.002
+  EXPECT_TRUE(sw.warnings.empty());
+}
+
+TEST(Sweep, LinearFlowFitGivesA0) {
+  const auto sw = analyze_sweep(sweep_runs());
+  ASSERT_TRUE(sw.v_flow_linear.converged) << sw.v_flow_linear.message;
+  EXPECT_NEAR(sw.v_flow_linear.params[1], 0.25, 1e-10);
+  ASSERT_TRUE(sw.A0.available());
+  EXPECT_NEAR(sw.A0.value, kA0, 1e-10);
+  EXPECT_GT(sw.A0.error, 0.0);
+  EXPECT_LT(sw.A0.error, 0.1);
+}
+
+TEST(Sweep, PowerLawExponentsRecovered) {
+  const auto sw = analyze_sweep(sweep_runs());
+  ASSERT_EQ(sw.power_laws.size(), 3u);
+  const double expected[] = {-1.3, -1.4, -1.6};
+  const char* names[] = {"lambda_vy", "lambda_syy", "tau_sxy"};
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(sw.power_laws[i].quantity, names[i]);
+    const Value p = sw.power_laws[i].fit.param("exponent");
+    ASSERT_TRUE(p.available()) << sw.power_laws[i].fit.message;
+    EXPECT_NEAR(p.value, expected[i], 1e-8);
+    EXPECT_GT(p.error, 0.0);
+  }
+}
+
+TEST(Sweep, QuadraticTauFitsExact) {
+  const auto sw = analyze_sweep(sweep_runs());
+  ASSERT_EQ(sw.tau_vs_inv_v.size(), 5u);
+  const Fit& f = sw.tau_vs_inv_v[0].fit;  // vx
+  ASSERT_TRUE(f.converged) << f.message;
+  EXPECT_NEAR(f.param("a").value, 0.1, 1e-8);
+  EXPECT_NEAR(f.param("b").value, 0.2, 1e-8);
+  EXPECT_NEAR(f.param("c").value, 0.3, 1e-8);
+}
+
+TEST(Sweep, SingleRunReportsFitsAsNotConverged) {
+  const auto sw = analyze_sweep({fake_run(4.0, 1, 0.0)});
+  EXPECT_EQ(sw.ensembles.size(), 1u);
+  EXPECT_FALSE(sw.v_flow_linear.converged);
+  EXPECT_FALSE(sw.A0.available());
+  EXPECT_FALSE(sw.A0.note.empty());
+  for (const auto& p : sw.power_laws) EXPECT_FALSE(p.fit.param("exponent").available());
+}
+
+TEST(Sweep, DuplicateSeedIsWarned) {
+  const auto sw = analyze_sweep({fake_run(4.0, 1, 0.0), fake_run(4.0, 1, 0.0), fake_run(5.0, 1, 0.0)});
+  ASSERT_EQ(sw.warnings.size(), 1u);
+  EXPECT_NE(sw.warnings[0].find("seed 1"), std::string::npos) << sw.warnings[0];
+}
+
+}  // namespace
+}  // namespace hopperflow::analysis
