@@ -1,4 +1,5 @@
-# hopperflow::engine — placeholder target until its sources land.
-add_library(hopperflow_engine INTERFACE)
+# hopperflow::engine — the event-driven simulation. Links only core + fmt.
+add_library(hopperflow_engine STATIC
+  simulation.cpp predictors.cpp initial_state.cpp)
 add_library(hopperflow::engine ALIAS hopperflow_engine)
-target_link_libraries(hopperflow_engine INTERFACE hopperflow::core)
+target_link_libraries(hopperflow_engine PUBLIC hopperflow::core PRIVATE fmt::fmt)

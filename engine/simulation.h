@@ -63,7 +63,22 @@ class Simulation {
   const std::vector<int>& species() const;  // index into SceneDesc::species
   const SceneDesc& scene() const;
 
+  // --- engine additions (not used by io/app) ---
+  // Like run(), but stops at simulated time `t_end` (<= scene.duration);
+  // frames are emitted for the windows completed on the way. Used by
+  // warm-ups and benchmarks:  sim.run_until(50.0, [](const Frame&) {});
+  RunStats run_until(double t_end, const FrameSink& on_frame, const std::atomic<bool>* stop = nullptr,
+                     const ProgressSink& progress = {});
+  // An independent copy of the whole state (same future trajectory).
+  Simulation clone() const;
+  double time() const;          // current simulated time
+  Diagnostics diagnostics() const;  // cumulative counters and energies now
+  // Largest pair overlap sigma - |r_ij| now (<= 0: no overlap), over all disks.
+  double max_overlap() const;
+  std::size_t bytes_allocated() const;  // heap memory held by the engine state
+
  private:
+  explicit Simulation(std::unique_ptr<SimulationImpl> impl);
   std::unique_ptr<SimulationImpl> impl_;
 };
 

@@ -1,0 +1,116 @@
+#pragma once
+// CellGrid — the cell list: nx * ny cells at least one largest diameter wide,
+// so a disk can only touch disks in its own and the 8 neighbouring cells.
+// Each cell holds disk ids in a fixed-capacity slot array (no pointer chasing);
+// the capacity is the packing bound for the cell size and grows if ever
+// exceeded (e.g. many disks above an open lid share the unbounded top row).
+// Along a wall-bounded direction the first and last cells extend to -inf/+inf,
+// so a disk never leaves the grid; along a periodic one they wrap.
+//
+//   CellGrid g(20.0, 76.5, 1.2, false, false, 1000);
+//   int c = g.cell_of(3.0, 4.0);
+//   g.insert(7, c);
+//   g.remove(7, c);
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "core/error.h"
+
+namespace hopperflow::engine {
+
+class CellGrid {
+ public:
+  CellGrid() = default;
+  CellGrid(double width, double height, double min_size, bool periodic_x, bool periodic_y,
+           std::size_t disks, double smallest_diameter = 0.0)
+      : width_(width), height_(height), periodic_x_(periodic_x), periodic_y_(periodic_y) {
+    nx_ = std::max(1, static_cast<int>(std::floor(width / min_size)));
+    ny_ = std::max(1, static_cast<int>(std::floor(height / min_size)));
+    cw_ = width / nx_;
+    ch_ = height / ny_;
+    // Packing bound: a k x k sub-grid of squares with diagonal < smallest
+    // diameter holds at most one centre each (+2 for round-off at the borders).
+    const double dmin = smallest_diameter > 0 ? smallest_diameter : min_size;
+    const int k = static_cast<int>(std::floor(std::max(cw_, ch_) * std::sqrt(2.0) / dmin)) + 1;
+    capacity_ = k * k + 2;
+    count_.assign(static_cast<std::size_t>(nx_) * ny_, 0);
+    slots_.assign(count_.size() * capacity_, 0);
+    slot_of_.assign(disks, 0);
+  }
+
+  int nx() const { return nx_; }
+  int ny() const { return ny_; }
+  double cell_width() const { return cw_; }
+  double cell_height() const { return ch_; }
+  int cells() const { return nx_ * ny_; }
+  int ix(int cell) const { return cell % nx_; }
+  int iy(int cell) const { return cell / nx_; }
+
+  int cell_of(double x, double y) const {
+    int i = static_cast<int>(std::floor(x / cw_));
+    int j = static_cast<int>(std::floor(y / ch_));
+    i = periodic_x_ ? ((i % nx_) + nx_) % nx_ : std::clamp(i, 0, nx_ - 1);
+    j = periodic_y_ ? ((j % ny_) + ny_) % ny_ : std::clamp(j, 0, ny_ - 1);
+    return j * nx_ + i;
+  }
+
+  // Bounds of a cell; +-infinity at the outer edges of a wall-bounded direction.
+  double x_lo(int ix) const { return ix == 0 && !periodic_x_ ? -kInf : ix * cw_; }
+  double x_hi(int ix) const {
+    if (ix == nx_ - 1) return periodic_x_ ? width_ : kInf;
+    return (ix + 1) * cw_;
+  }
+  double y_lo(int iy) const { return iy == 0 && !periodic_y_ ? -kInf : iy * ch_; }
+  double y_hi(int iy) const {
+    if (iy == ny_ - 1) return periodic_y_ ? height_ : kInf;
+    return (iy + 1) * ch_;
+  }
+
+  std::uint32_t count(int cell) const { return count_[cell]; }
+  const std::uint32_t* begin(int cell) const { return &slots_[static_cast<std::size_t>(cell) * capacity_]; }
+
+  void insert(std::uint32_t disk, int cell) {
+    if (count_[cell] == static_cast<std::uint32_t>(capacity_)) grow();
+    const std::size_t base = static_cast<std::size_t>(cell) * capacity_;
+    slot_of_[disk] = count_[cell];
+    slots_[base + count_[cell]++] = disk;
+  }
+  void remove(std::uint32_t disk, int cell) {
+    const std::size_t base = static_cast<std::size_t>(cell) * capacity_;
+    const std::uint32_t s = slot_of_[disk];
+    const std::uint32_t last = slots_[base + --count_[cell]];
+    slots_[base + s] = last;
+    slot_of_[last] = s;
+  }
+
+  std::size_t bytes() const {
+    return count_.capacity() * sizeof(std::uint32_t) + slots_.capacity() * sizeof(std::uint32_t) +
+           slot_of_.capacity() * sizeof(std::uint32_t);
+  }
+
+ private:
+  static constexpr double kInf = std::numeric_limits<double>::infinity();
+
+  void grow() {
+    const int old = capacity_;
+    capacity_ *= 2;
+    std::vector<std::uint32_t> slots(count_.size() * capacity_, 0);
+    for (std::size_t c = 0; c < count_.size(); ++c)
+      for (std::uint32_t k = 0; k < count_[c]; ++k) slots[c * capacity_ + k] = slots_[c * old + k];
+    slots_.swap(slots);
+  }
+
+  double width_ = 0, height_ = 0;
+  bool periodic_x_ = false, periodic_y_ = false;
+  int nx_ = 1, ny_ = 1;
+  double cw_ = 1, ch_ = 1;
+  int capacity_ = 1;
+  std::vector<std::uint32_t> count_;
+  std::vector<std::uint32_t> slots_;
+  std::vector<std::uint32_t> slot_of_;
+};
+
+}  // namespace hopperflow::engine

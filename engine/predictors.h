@@ -1,0 +1,56 @@
+#pragma once
+// Event-time predictors: free functions that say when a moving disk first
+// touches something. All times are relative ("from now"), +infinity means
+// "never" (within the window asked about). Rules shared by all of them:
+//   - a contact is predicted only while approaching (never for a receding pair);
+//   - a pair already touching or overlapping by round-off and approaching
+//     collides now (t = 0), so round-off can never let disks pass through.
+#include <limits>
+
+#include "core/vec2.h"
+
+namespace hopperflow::engine {
+
+inline constexpr double kNever = std::numeric_limits<double>::infinity();
+
+// Earliest t >= 0 at which h(t) = h0 + v t + a t^2 / 2 reaches 0 while
+// decreasing (h is a gap: distance to a wall plane, to a cell boundary, ...).
+// If h0 <= 0 (touching/overlapping by round-off) it returns 0 when h is
+// already decreasing, else the time at which it starts decreasing again.
+//
+//   first_downward_crossing(1.0, 0.0, -2.0)   // -> 1.0 (free fall from height 1, g = 2)
+double first_downward_crossing(double h0, double v, double a);
+
+// Time until two disks at relative position dr = r_j - r_i, relative velocity
+// dv = v_j - v_i (equal accelerations cancel) reach centre distance sigma.
+//
+//   disk_disk_time({2, 0}, {-1, 0}, 1.0)   // -> 1.0 (head-on)
+inline double disk_disk_time(Vec2 dr, Vec2 dv, double sigma) {
+  const double b = dot(dr, dv);
+  if (b >= 0.0) return kNever;  // receding or sliding past: never a collision
+  const double v2 = norm2(dv);
+  const double c = norm2(dr) - sigma * sigma;
+  const double disc = b * b - v2 * c;
+  if (disc < 0.0) return kNever;  // misses
+  if (c <= 0.0) return 0.0;       // touching/overlapping by round-off and approaching
+  return c / (-b + __builtin_sqrt(disc));  // smaller root, cancellation-free form
+}
+
+// Roots of a polynomial sum_k c[k] t^k (degree <= 4): the first t in [0, t_max]
+// at which f reaches <= 0 while decreasing (f is a squared-distance gap).
+// Robust against near-tangent contacts: the interval is split at the real
+// roots of f' (found recursively the same way), so every local minimum is
+// evaluated and a dip below zero between two samples cannot be missed.
+//
+//   double c[3] = {1, 0, -1};             // f = 1 - t^2
+//   first_contact_polynomial(c, 2, 10.0)  // -> 1.0
+double first_contact_polynomial(const double* c, int degree, double t_max);
+
+// Time until a disk of radius r at relative position d = centre - point,
+// velocity v and acceleration g first touches a fixed point (the hopper's
+// opening corners): |d + v t + g t^2/2|^2 = r^2, a quartic, solved on [0, t_max].
+//
+//   corner_time({0, 2}, {0, -1}, {0, 0}, 1.0, 10.0)   // -> 1.0
+double corner_time(Vec2 d, Vec2 v, Vec2 g, double r, double t_max);
+
+}  // namespace hopperflow::engine

@@ -1,0 +1,832 @@
+// engine::Simulation — how one step flows:
+//   1. pop the earliest (time, key) from the EventQueue; key = disk id, or
+//      the frame-tick key N;
+//   2. a disk's event names what it hits (another disk, a wall, a corner,
+//      the outlet, a cell boundary, or a pending re-insertion); a disk–disk
+//      event carries the partner's event counter at prediction time — if the
+//      partner has changed since (counter bumped), the event is stale: the
+//      disk is re-predicted and nothing else happens (lazy invalidation);
+//   3. otherwise the disks involved are advanced to the event time, the
+//      collision rule applied, counters bumped, and only those disks
+//      re-predicted (one scheduled event per disk: its earliest);
+//   4. a frame tick closes the window [t, t + tau]: the Frame is filled and
+//      handed to the sink, and the snapshot for the next window is taken.
+// Time: every disk stores its state at its own local time t_i (only disks
+// taking part in an event are touched); the global time is a double.
+// Over 1000 time units its resolution is ulp(1000) = 1.1e-13, a position
+// error of ~1e-13 at unit speed, far below any physical scale, and it does
+// not accumulate: each disk's position is recomputed from its last event.
+#include "engine/simulation.h"
+
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "core/error.h"
+#include "engine/cell_grid.h"
+#include "engine/collision_rules.h"
+#include "engine/event_queue.h"
+#include "engine/initial_state.h"
+#include "engine/predictors.h"
+#include "engine/rng.h"
+
+namespace hopperflow::engine {
+
+namespace {
+
+// Hot per-disk state: one 64-byte cache line.
+struct alignas(64) Disk {
+  double x, y, vx, vy;  // at local time t
+  double t;
+  double r;
+  double m;
+  std::uint32_t counter;  // bumped whenever the trajectory jumps (collision, re-insertion)
+  std::int32_t cell;      // -1 while waiting for re-insertion
+};
+static_assert(sizeof(Disk) == 64);
+
+enum class Kind : std::uint8_t { None, Disk, Cell, Wall, Corner, Outlet, Reinsert };
+enum WallId : std::uint8_t { kLeft, kRight, kFloor, kLid };
+enum CellDir : std::uint8_t { kXLo, kXHi, kYLo, kYHi };
+
+struct Event {
+  std::uint32_t partner = 0;
+  std::uint32_t partner_counter = 0;
+  Kind kind = Kind::None;
+  std::uint8_t aux = 0;
+};
+
+constexpr double kReinsertRetry = 0.01;  // time until a blocked re-insertion is retried
+constexpr int kReinsertAttempts = 100;
+constexpr std::uint64_t kCheckEvery = 4096;          // stop flag, clock
+constexpr std::uint64_t kWatchdogEvery = 1ull << 24;  // sim-time progress check
+
+}  // namespace
+
+class SimulationImpl {
+ public:
+  explicit SimulationImpl(const SceneDesc& scene);
+  RunStats run(double t_end, const Simulation::FrameSink& sink, const std::atomic<bool>* stop,
+               const Simulation::ProgressSink& progress);
+  double max_overlap() const;
+  Diagnostics diagnostics() const;
+  std::size_t bytes() const;
+
+  SceneDesc scene_;
+  std::vector<double> radius_;
+  std::vector<int> species_;
+  double now_ = 0.0;
+
+ private:
+  // --- geometry helpers
+  void advance(Disk& d) const {
+    const double dt = now_ - d.t;
+    if (dt == 0.0) return;
+    d.x += (d.vx + 0.5 * gx_ * dt) * dt;
+    d.y += (d.vy + 0.5 * gy_ * dt) * dt;
+    d.vx += gx_ * dt;
+    d.vy += gy_ * dt;
+    d.t = now_;
+  }
+  Vec2 position_at(const Disk& d, double t) const {
+    const double dt = t - d.t;
+    return {d.x + (d.vx + 0.5 * gx_ * dt) * dt, d.y + (d.vy + 0.5 * gy_ * dt) * dt};
+  }
+  Vec2 velocity_at(const Disk& d, double t) const {
+    const double dt = t - d.t;
+    return {d.vx + gx_ * dt, d.vy + gy_ * dt};
+  }
+  double wrap_x(double x) const {
+    if (!px_) return x;
+    x = std::fmod(x, width_);
+    return x < 0 ? x + width_ : x;
+  }
+  double wrap_y(double y) const {
+    if (!py_) return y;
+    y = std::fmod(y, height_);
+    return y < 0 ? y + height_ : y;
+  }
+  Vec2 min_image(Vec2 d) const {
+    if (px_) {
+      if (d.x > 0.5 * width_) d.x -= width_;
+      else if (d.x < -0.5 * width_) d.x += width_;
+    }
+    if (py_) {
+      if (d.y > 0.5 * height_) d.y -= height_;
+      else if (d.y < -0.5 * height_) d.y += height_;
+    }
+    return d;
+  }
+  bool in_opening(double x) const {
+    x = wrap_x(x);
+    return x > open_lo_ && x < open_hi_;
+  }
+
+  // --- events
+  void predict(std::uint32_t i);
+  void schedule_tick();
+  void do_disk_disk(std::uint32_t i, std::uint32_t j);
+  void do_cell(std::uint32_t i, std::uint8_t dir);
+  void do_wall(std::uint32_t i, std::uint8_t wall);
+  void do_corner(std::uint32_t i, std::uint8_t corner);
+  void do_outlet(std::uint32_t i);
+  void try_reinsert(std::uint32_t i);
+
+  // --- frames
+  void start_window();
+  void finish_frame();
+
+  // scene constants
+  double width_, height_, gx_, gy_;
+  bool px_, py_, lid_, hopper_;
+  double open_lo_ = 0, open_hi_ = 0;  // centre x range of the outlet
+  Vec2 corner_[2];
+  int corner_col_[2] = {-10, -10};
+  ContactLaw disk_law_, wall_law_, lid_law_;
+  double tau_;
+  std::int64_t total_frames_;
+
+  std::vector<Disk> disks_;
+  std::vector<Event> events_;
+  EventQueue queue_;
+  std::uint32_t tick_key_;
+  CellGrid grid_;
+  Rng rng_;
+
+  // cumulative counters
+  std::uint64_t events_done_ = 0, stale_ = 0, collisions_ = 0, wall_collisions_ = 0, exits_ = 0,
+                reflections_ = 0, reinsertions_ = 0;
+
+  // current window
+  Frame frame_;
+  std::int64_t window_index_ = 0;
+  double window_start_ = 0.0;
+  bool pairs_frame_ = false;
+  std::vector<std::uint64_t> pair_log_;
+  double whole_stress_[4] = {0, 0, 0, 0};
+  std::uint64_t window_collisions_ = 0;
+  double ke_start_ = 0, pe_start_ = 0;
+};
+
+SimulationImpl::SimulationImpl(const SceneDesc& scene)
+    : scene_(scene), rng_(scene.seed) {
+  const SceneDesc& s = scene_;
+  if (!(s.width > 0) || !(s.height > 0)) throw Error(fmt::format("box {} x {} must have positive size", s.width, s.height));
+  if (!(s.tau > 0)) throw Error(fmt::format("run.tau = {} must be > 0", s.tau));
+  if (s.n > 0xFFFFFFF0ll) throw Error(fmt::format("particles.n = {} is too large", s.n));
+  width_ = s.width;
+  height_ = s.height;
+  gx_ = s.gravity.x;
+  gy_ = s.gravity.y;
+  px_ = s.periodic_x;
+  py_ = s.periodic_y;
+  lid_ = s.lid && !py_;
+  hopper_ = !py_ && s.base == BaseKind::Hopper && s.opening > 0;
+  tau_ = s.tau;
+  total_frames_ = static_cast<std::int64_t>(std::floor(s.duration / s.tau + 1e-9));
+
+  double dmax = 0, dmin = 1e300;
+  for (const auto& sp : s.species) {
+    if (!(sp.diameter > 0)) throw Error(fmt::format("particles.diameters: {} must be > 0", sp.diameter));
+    dmax = std::max(dmax, sp.diameter);
+    dmin = std::min(dmin, sp.diameter);
+  }
+
+  disk_law_ = {s.restitution, s.u_cut, 1.0, 0.0};
+  // Floor contact under gravity: keep a minimal bounce (0.1 u_cut) so resting
+  // disks cost a bounded number of events (see collision_rules.h).
+  const double min_speed = s.u_cut > 0 ? 0.1 * s.u_cut : 1e-6;
+  wall_law_ = {s.wall_normal_given ? s.wall_normal : s.restitution, s.u_cut, s.wall_tangential, min_speed};
+  lid_law_ = {1.0, 0.0, 1.0, min_speed};
+
+  if (hopper_) {
+    open_lo_ = 0.5 * (width_ - s.opening);
+    open_hi_ = 0.5 * (width_ + s.opening);
+  }
+
+  Rng& rng = rng_;
+  InitialState init = make_initial_state(s, rng);
+  const std::size_t n = init.position.size();
+  species_ = init.species;
+  radius_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) radius_[i] = 0.5 * s.species[species_[i]].diameter;
+
+  grid_ = CellGrid(width_, height_, dmax, px_, py_, n, dmin);
+  if ((px_ && grid_.nx() < 3) || (py_ && grid_.ny() < 3))
+    throw Error(fmt::format("a periodic box must be at least 3 largest diameters wide ({:g} x {:g}, diameter {:g})",
+                            width_, height_, dmax));
+  if (hopper_) {
+    corner_[0] = {open_lo_, 0.0};
+    corner_[1] = {open_hi_, 0.0};
+    for (int c = 0; c < 2; ++c) corner_col_[c] = grid_.ix(grid_.cell_of(corner_[c].x, 0.0));
+  }
+
+  disks_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    Disk& d = disks_[i];
+    d.x = init.position[i].x;
+    d.y = init.position[i].y;
+    d.vx = init.velocity[i].x;
+    d.vy = init.velocity[i].y;
+    d.t = 0.0;
+    d.r = radius_[i];
+    d.m = disk_mass(s, 2.0 * d.r);
+    d.counter = 0;
+    d.cell = grid_.cell_of(d.x, d.y);
+    grid_.insert(static_cast<std::uint32_t>(i), d.cell);
+  }
+  events_.assign(n, Event{});
+  tick_key_ = static_cast<std::uint32_t>(n);
+  queue_.reset(static_cast<std::uint32_t>(n) + 1);
+  for (std::uint32_t i = 0; i < n; ++i) predict(i);
+
+  frame_.grid = FieldGrid::make(s.field_box, width_, height_);
+  frame_.fields.resize(frame_.grid.size());
+  start_window();
+  schedule_tick();
+}
+
+void SimulationImpl::schedule_tick() {
+  const double t = window_index_ < total_frames_ ? (window_index_ + 1) * tau_ : kNever;
+  queue_.update(tick_key_, t);
+}
+
+void SimulationImpl::predict(std::uint32_t i) {
+  Disk& d = disks_[i];
+  advance(d);
+  double best = kNever;
+  Event ev;
+  auto consider = [&](double t, Kind kind, std::uint8_t aux) {
+    if (t < best) {
+      best = t;
+      ev.kind = kind;
+      ev.aux = aux;
+    }
+  };
+  const int ix = grid_.ix(d.cell), iy = grid_.iy(d.cell);
+
+  // Cell crossings (quadratic in time under gravity).
+  const double xl = grid_.x_lo(ix), xh = grid_.x_hi(ix), yl = grid_.y_lo(iy), yh = grid_.y_hi(iy);
+  if (xl > -kNever) consider(first_downward_crossing(d.x - xl, d.vx, gx_), Kind::Cell, kXLo);
+  if (xh < kNever) consider(first_downward_crossing(xh - d.x, -d.vx, -gx_), Kind::Cell, kXHi);
+  if (yl > -kNever) consider(first_downward_crossing(d.y - yl, d.vy, gy_), Kind::Cell, kYLo);
+  if (yh < kNever) consider(first_downward_crossing(yh - d.y, -d.vy, -gy_), Kind::Cell, kYHi);
+
+  // Walls: a contact happens in the edge cell (cells are wider than a diameter).
+  if (!px_) {
+    if (ix == 0) consider(first_downward_crossing(d.x - d.r, d.vx, gx_), Kind::Wall, kLeft);
+    if (ix == grid_.nx() - 1) consider(first_downward_crossing(width_ - d.r - d.x, -d.vx, -gx_), Kind::Wall, kRight);
+  }
+  if (!py_) {
+    if (iy == 0) {
+      const double t_floor = first_downward_crossing(d.y - d.r, d.vy, gy_);
+      if (!hopper_) {
+        consider(t_floor, Kind::Wall, kFloor);
+      } else {
+        if (t_floor < best && !in_opening(d.x + (d.vx + 0.5 * gx_ * t_floor) * t_floor))
+          consider(t_floor, Kind::Wall, kFloor);
+        const double t_out = first_downward_crossing(d.y, d.vy, gy_);
+        if (t_out < best && in_opening(d.x + (d.vx + 0.5 * gx_ * t_out) * t_out)) consider(t_out, Kind::Outlet, 0);
+      }
+    }
+    if (lid_ && iy == grid_.ny() - 1) consider(first_downward_crossing(height_ - d.r - d.y, -d.vy, -gy_), Kind::Wall, kLid);
+  }
+
+  // Disk–disk: the 3 x 3 cell neighbourhood.
+  const int nx = grid_.nx(), ny = grid_.ny();
+  for (int oy = -1; oy <= 1; ++oy) {
+    int cy = iy + oy;
+    double shift_y = 0.0;
+    if (cy < 0) {
+      if (!py_) continue;
+      cy += ny;
+      shift_y = -height_;
+    } else if (cy >= ny) {
+      if (!py_) continue;
+      cy -= ny;
+      shift_y = height_;
+    }
+    for (int ox = -1; ox <= 1; ++ox) {
+      int cx = ix + ox;
+      double shift_x = 0.0;
+      if (cx < 0) {
+        if (!px_) continue;
+        cx += nx;
+        shift_x = -width_;
+      } else if (cx >= nx) {
+        if (!px_) continue;
+        cx -= nx;
+        shift_x = width_;
+      }
+      const int c = cy * nx + cx;
+      const std::uint32_t* members = grid_.begin(c);
+      const std::uint32_t count = grid_.count(c);
+      for (std::uint32_t k = 0; k < count; ++k) {
+        const std::uint32_t j = members[k];
+        if (j == i) continue;
+        const Disk& o = disks_[j];
+        const double dt = now_ - o.t;
+        const double ojx = o.x + (o.vx + 0.5 * gx_ * dt) * dt + shift_x;
+        const double ojy = o.y + (o.vy + 0.5 * gy_ * dt) * dt + shift_y;
+        const Vec2 dr{ojx - d.x, ojy - d.y};
+        const Vec2 dv{o.vx + gx_ * dt - d.vx, o.vy + gy_ * dt - d.vy};
+        const double t = disk_disk_time(dr, dv, d.r + o.r);
+        if (t < best) {
+          best = t;
+          ev.kind = Kind::Disk;
+          ev.partner = j;
+          ev.partner_counter = o.counter;
+        }
+      }
+    }
+  }
+
+  // Opening corners: quartic, only on the window up to the earliest event so far.
+  if (hopper_ && iy == 0) {
+    for (int c = 0; c < 2; ++c) {
+      if (std::abs(ix - corner_col_[c]) > 1 && !(px_ && std::abs(ix - corner_col_[c]) == nx - 1)) continue;
+      Vec2 rel = min_image(Vec2{d.x, d.y} - corner_[c]);
+      const double window = std::min(best, 1e6);
+      consider(corner_time(rel, {d.vx, d.vy}, {gx_, gy_}, d.r, window), Kind::Corner, static_cast<std::uint8_t>(c));
+    }
+  }
+
+  events_[i] = ev;
+  queue_.update(i, best < kNever ? now_ + best : kNever);
+}
+
+void SimulationImpl::do_disk_disk(std::uint32_t i, std::uint32_t j) {
+  Disk& a = disks_[i];
+  Disk& b = disks_[j];
+  advance(a);
+  advance(b);
+  const Vec2 dr = min_image({b.x - a.x, b.y - a.y});
+  const double dist = norm(dr);
+  const Vec2 n = (1.0 / dist) * dr;
+  Vec2 va{a.vx, a.vy}, vb{b.vx, b.vy};
+  const PairImpulse p = collide_disks(va, vb, a.m, b.m, n, disk_law_);
+  if (p.impulse == 0.0) {  // re-check failed: grazing/receding by round-off
+    predict(i);
+    return;
+  }
+  a.vx = va.x;
+  a.vy = va.y;
+  b.vx = vb.x;
+  b.vy = vb.y;
+  ++a.counter;
+  ++b.counter;
+  ++collisions_;
+  ++window_collisions_;
+  ++frame_.collisions[i];
+  ++frame_.collisions[j];
+  // Stress: I on j times r = r_j - r_i, attributed to the box of the contact point.
+  const Vec2 imp = p.impulse * n;
+  const double sxx = imp.x * dr.x, sxy = imp.x * dr.y, syx = imp.y * dr.x, syy = imp.y * dr.y;
+  const double cx = wrap_x(a.x + a.r * n.x), cy = wrap_y(a.y + a.r * n.y);
+  const FieldGrid& g = frame_.grid;
+  const std::size_t box = g.index(g.ix_of(cx), g.iy_of(cy));
+  BoxFields& f = frame_.fields;
+  f.sxx[box] += sxx;
+  f.sxy[box] += sxy;
+  f.syx[box] += syx;
+  f.syy[box] += syy;
+  f.ncoll[box] += 1.0;
+  whole_stress_[0] += sxx;
+  whole_stress_[1] += sxy;
+  whole_stress_[2] += syx;
+  whole_stress_[3] += syy;
+  if (pairs_frame_) pair_log_.push_back(static_cast<std::uint64_t>(std::min(i, j)) << 32 | std::max(i, j));
+  predict(i);
+  predict(j);
+}
+
+void SimulationImpl::do_cell(std::uint32_t i, std::uint8_t dir) {
+  Disk& d = disks_[i];
+  advance(d);
+  int ix = grid_.ix(d.cell), iy = grid_.iy(d.cell);
+  grid_.remove(i, d.cell);
+  switch (dir) {
+    case kXLo:
+      if (--ix < 0) {
+        ix += grid_.nx();
+        d.x += width_;
+      }
+      break;
+    case kXHi:
+      if (++ix >= grid_.nx()) {
+        ix -= grid_.nx();
+        d.x -= width_;
+      }
+      break;
+    case kYLo:
+      if (--iy < 0) {
+        iy += grid_.ny();
+        d.y += height_;
+      }
+      break;
+    default:
+      if (++iy >= grid_.ny()) {
+        iy -= grid_.ny();
+        d.y -= height_;
+      }
+      break;
+  }
+  d.cell = iy * grid_.nx() + ix;
+  grid_.insert(i, d.cell);
+  // The trajectory is unchanged: partners' events with i stay valid (no counter bump).
+  predict(i);
+}
+
+void SimulationImpl::do_wall(std::uint32_t i, std::uint8_t wall) {
+  Disk& d = disks_[i];
+  advance(d);
+  Vec2 v{d.vx, d.vy};
+  switch (wall) {
+    case kLeft:
+      d.x = d.r;
+      collide_wall(v, {1, 0}, wall_law_);
+      break;
+    case kRight:
+      d.x = width_ - d.r;
+      collide_wall(v, {-1, 0}, wall_law_);
+      break;
+    case kFloor:
+      d.y = d.r;
+      collide_wall(v, {0, 1}, wall_law_);
+      break;
+    default:
+      d.y = height_ - d.r;
+      collide_wall(v, {0, -1}, lid_law_);
+      break;
+  }
+  d.vx = v.x;
+  d.vy = v.y;
+  ++d.counter;
+  ++wall_collisions_;
+  predict(i);
+}
+
+void SimulationImpl::do_corner(std::uint32_t i, std::uint8_t c) {
+  Disk& d = disks_[i];
+  advance(d);
+  const Vec2 rel = min_image(Vec2{d.x, d.y} - corner_[c]);
+  const double dist = norm(rel);
+  const Vec2 n = dist > 0 ? (1.0 / dist) * rel : Vec2{0, 1};
+  // Snap to exact contact (removes round-off overlap) and bounce off the point.
+  d.x = wrap_x(corner_[c].x + d.r * n.x);
+  d.y = corner_[c].y + d.r * n.y;
+  Vec2 v{d.vx, d.vy};
+  collide_wall(v, n, wall_law_);
+  d.vx = v.x;
+  d.vy = v.y;
+  ++d.counter;
+  ++wall_collisions_;
+  predict(i);
+}
+
+void SimulationImpl::do_outlet(std::uint32_t i) {
+  Disk& d = disks_[i];
+  advance(d);
+  if (rng_.uniform() < scene_.reflect_probability) {
+    d.y = 0.0;
+    Vec2 v{d.vx, d.vy};
+    collide_wall(v, {0, 1}, wall_law_);
+    d.vx = v.x;
+    d.vy = v.y;
+    ++d.counter;
+    ++reflections_;
+    predict(i);
+    return;
+  }
+  ++exits_;
+  grid_.remove(i, d.cell);
+  d.cell = -1;
+  ++d.counter;
+  try_reinsert(i);
+}
+
+void SimulationImpl::try_reinsert(std::uint32_t i) {
+  Disk& d = disks_[i];
+  const double y = height_ - d.r;
+  for (int attempt = 0; attempt < kReinsertAttempts; ++attempt) {
+    const double x = px_ ? rng_.uniform(0.0, width_) : rng_.uniform(d.r, width_ - d.r);
+    const int c = grid_.cell_of(x, y);
+    const int ix = grid_.ix(c), iy = grid_.iy(c);
+    bool free = true;
+    for (int oy = -1; oy <= 1 && free; ++oy) {
+      const int cy = iy + oy;
+      if (cy < 0 || cy >= grid_.ny()) continue;
+      for (int ox = -1; ox <= 1 && free; ++ox) {
+        int cx = ix + ox;
+        if (px_) cx = (cx + grid_.nx()) % grid_.nx();
+        if (cx < 0 || cx >= grid_.nx()) continue;
+        const int cc = cy * grid_.nx() + cx;
+        for (std::uint32_t k = 0; k < grid_.count(cc) && free; ++k) {
+          const Disk& o = disks_[grid_.begin(cc)[k]];
+          const Vec2 p = position_at(o, now_);
+          const Vec2 dr = min_image({p.x - x, p.y - y});
+          const double sig = d.r + o.r;
+          if (norm2(dr) <= sig * sig * (1.0 + 1e-9)) free = false;
+        }
+      }
+    }
+    if (!free) continue;
+    d.x = x;
+    d.y = y;
+    d.t = now_;
+    if (scene_.reinsert_zero_velocity) d.vx = d.vy = 0.0;
+    d.cell = c;
+    grid_.insert(i, c);
+    ++d.counter;
+    ++reinsertions_;
+    predict(i);
+    return;
+  }
+  // No room now: keep the disk pending and retry shortly (a disk is never lost).
+  d.t = now_;
+  events_[i] = Event{0, 0, Kind::Reinsert, 0};
+  queue_.update(i, now_ + kReinsertRetry);
+}
+
+void SimulationImpl::start_window() {
+  const std::size_t n = disks_.size();
+  window_start_ = now_;
+  frame_.position.resize(n);
+  frame_.velocity.resize(n);
+  frame_.collisions.assign(n, 0);
+  BoxFields& f = frame_.fields;
+  const FieldGrid& g = frame_.grid;
+  for (auto* v : {&f.count, &f.vx, &f.vy, &f.phi, &f.sxx, &f.sxy, &f.syx, &f.syy, &f.ncoll})
+    std::fill(v->begin(), v->end(), 0.0);
+  double ke = 0, pe = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Disk& d = disks_[i];
+    Vec2 p, v;
+    if (d.cell < 0) {  // waiting for re-insertion: parked, at rest, not in any field
+      p = {d.x, d.y};
+      v = {0, 0};
+    } else {
+      p = position_at(d, now_);
+      v = velocity_at(d, now_);
+      const std::size_t box = g.index(g.ix_of(wrap_x(p.x)), g.iy_of(wrap_y(p.y)));
+      f.count[box] += 1;
+      f.vx[box] += v.x;
+      f.vy[box] += v.y;
+      f.phi[box] += M_PI * d.r * d.r;
+      ke += 0.5 * d.m * norm2(v);
+      pe -= d.m * (gx_ * p.x + gy_ * p.y);
+    }
+    frame_.position[i] = p;
+    frame_.velocity[i] = v;
+  }
+  for (int iy = 0; iy < g.ny; ++iy)
+    for (int ix = 0; ix < g.nx; ++ix) {
+      const std::size_t b = g.index(ix, iy);
+      if (f.count[b] > 0) {
+        f.vx[b] /= f.count[b];
+        f.vy[b] /= f.count[b];
+      }
+      f.phi[b] /= g.area(ix, iy);
+    }
+  ke_start_ = ke;
+  pe_start_ = pe;
+  pairs_frame_ = scene_.pairs_every > 0 && window_index_ % scene_.pairs_every == 0;
+  pair_log_.clear();
+  window_collisions_ = 0;
+  for (double& s : whole_stress_) s = 0.0;
+}
+
+void SimulationImpl::finish_frame() {
+  frame_.index = window_index_;
+  frame_.time = window_start_;
+  frame_.tau = now_ - window_start_;
+  const double tau = frame_.tau > 0 ? frame_.tau : tau_;
+  BoxFields& f = frame_.fields;
+  const FieldGrid& g = frame_.grid;
+  for (int iy = 0; iy < g.ny; ++iy)
+    for (int ix = 0; ix < g.nx; ++ix) {
+      const std::size_t b = g.index(ix, iy);
+      const double norm_ = 1.0 / (tau * g.area(ix, iy));
+      f.sxx[b] *= norm_;
+      f.sxy[b] *= norm_;
+      f.syx[b] *= norm_;
+      f.syy[b] *= norm_;
+    }
+  frame_.pairs.clear();
+  if (pairs_frame_) {
+    std::sort(pair_log_.begin(), pair_log_.end());
+    for (std::size_t k = 0; k < pair_log_.size();) {
+      std::size_t e = k;
+      while (e < pair_log_.size() && pair_log_[e] == pair_log_[k]) ++e;
+      frame_.pairs.push_back({static_cast<std::uint32_t>(pair_log_[k] >> 32),
+                              static_cast<std::uint32_t>(pair_log_[k] & 0xFFFFFFFFu),
+                              static_cast<std::uint32_t>(e - k)});
+      k = e;
+    }
+  }
+  Diagnostics& dg = frame_.diag;
+  dg.kinetic_energy = ke_start_;
+  dg.potential_energy = pe_start_;
+  dg.events = events_done_;
+  dg.collisions = collisions_;
+  dg.wall_collisions = wall_collisions_;
+  dg.exits = exits_;
+  dg.reflections = reflections_;
+  dg.reinsertions = reinsertions_;
+  dg.window_collisions = window_collisions_;
+  const double whole = 1.0 / (tau * width_ * height_);
+  for (int k = 0; k < 4; ++k) dg.stress[k] = whole_stress_[k] * whole;
+}
+
+RunStats SimulationImpl::run(double t_end, const Simulation::FrameSink& sink, const std::atomic<bool>* stop,
+                             const Simulation::ProgressSink& progress) {
+  using clock = std::chrono::steady_clock;
+  const auto t0 = clock::now();
+  auto last_progress = t0;
+  std::uint64_t events_at_progress = events_done_;
+  std::uint64_t since_check = 0, since_watchdog = 0;
+  double watchdog_time = now_;
+  RunStats st;
+  const std::uint64_t events_start = events_done_, coll_start = collisions_;
+  std::int64_t frames = 0;
+  // Ticks fall on k * tau; let the last one through despite round-off in k * tau.
+  const double limit = t_end >= scene_.duration ? std::max(t_end, total_frames_ * tau_) : t_end;
+
+  auto elapsed = [&] { return std::chrono::duration<double>(clock::now() - t0).count(); };
+
+  for (;;) {
+    const double t = queue_.top_time();
+    if (t > limit) {
+      now_ = std::max(now_, std::min(t_end, limit));
+      break;
+    }
+    const std::uint32_t key = queue_.top_key();
+    now_ = t;
+    if (key == tick_key_) {
+      finish_frame();
+      ++frames;
+      if (sink) sink(frame_);
+      ++window_index_;
+      start_window();
+      schedule_tick();
+      continue;
+    }
+    const Event ev = events_[key];
+    switch (ev.kind) {
+      case Kind::Disk:
+        if (disks_[ev.partner].counter != ev.partner_counter) {
+          ++stale_;
+          predict(key);
+          continue;
+        }
+        do_disk_disk(key, ev.partner);
+        break;
+      case Kind::Cell: do_cell(key, ev.aux); break;
+      case Kind::Wall: do_wall(key, ev.aux); break;
+      case Kind::Corner: do_corner(key, ev.aux); break;
+      case Kind::Outlet: do_outlet(key); break;
+      case Kind::Reinsert: try_reinsert(key); break;
+      case Kind::None: queue_.update(key, kNever); continue;
+    }
+    ++events_done_;
+#ifndef NDEBUG
+    if ((events_done_ & 0xFFFF) == 0) {
+      const double ov = max_overlap();
+      if (ov > 1e-8) throw Error(fmt::format("engine: overlap {:g} at t = {} (event {})", ov, now_, events_done_));
+    }
+#endif
+    if (++since_check >= kCheckEvery) {
+      since_check = 0;
+      if (stop && stop->load(std::memory_order_relaxed)) {
+        st.interrupted = true;
+        st.stop_reason = "stop requested";
+        break;
+      }
+      const auto wall = clock::now();
+      const double secs = std::chrono::duration<double>(wall - t0).count();
+      if (scene_.max_wall_seconds > 0 && secs > scene_.max_wall_seconds) {
+        st.interrupted = true;
+        st.stop_reason = fmt::format("watchdog: wall-time limit run.max_wall_seconds = {:g} s exceeded at t = {:.6g}",
+                                     scene_.max_wall_seconds, now_);
+        break;
+      }
+      if (progress && std::chrono::duration<double>(wall - last_progress).count() >= 1.0) {
+        Progress p;
+        p.sim_time = now_;
+        p.duration = scene_.duration;
+        p.events = events_done_;
+        p.collisions = collisions_;
+        p.wall_seconds = secs;
+        p.events_per_second =
+            (events_done_ - events_at_progress) / std::chrono::duration<double>(wall - last_progress).count();
+        progress(p);
+        last_progress = wall;
+        events_at_progress = events_done_;
+      }
+      since_watchdog += kCheckEvery;
+      if (since_watchdog >= kWatchdogEvery) {
+        if (now_ - watchdog_time < 1e-7) {
+          st.interrupted = true;
+          st.stop_reason = fmt::format(
+              "watchdog: simulated time stuck near t = {:.9g} over {} events (event storm)", now_, since_watchdog);
+          break;
+        }
+        since_watchdog = 0;
+        watchdog_time = now_;
+      }
+    }
+  }
+  st.sim_time = now_;
+  st.frames = frames;
+  st.events = events_done_ - events_start;
+  st.collisions = collisions_ - coll_start;
+  st.wall_seconds = elapsed();
+  return st;
+}
+
+double SimulationImpl::max_overlap() const {
+  double worst = -kNever;
+  const std::size_t n = disks_.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Disk& d = disks_[i];
+    if (d.cell < 0) continue;
+    const Vec2 pi = position_at(d, now_);
+    const int ix = grid_.ix(d.cell), iy = grid_.iy(d.cell);
+    for (int oy = -1; oy <= 1; ++oy)
+      for (int ox = -1; ox <= 1; ++ox) {
+        int cx = ix + ox, cy = iy + oy;
+        if (px_) cx = (cx + grid_.nx()) % grid_.nx();
+        if (py_) cy = (cy + grid_.ny()) % grid_.ny();
+        if (cx < 0 || cx >= grid_.nx() || cy < 0 || cy >= grid_.ny()) continue;
+        const int c = cy * grid_.nx() + cx;
+        for (std::uint32_t k = 0; k < grid_.count(c); ++k) {
+          const std::uint32_t j = grid_.begin(c)[k];
+          if (j <= i) continue;
+          const Disk& o = disks_[j];
+          const Vec2 dr = min_image(position_at(o, now_) - pi);
+          worst = std::max(worst, d.r + o.r - norm(dr));
+        }
+      }
+    // Walls and corners.
+    if (!px_) worst = std::max({worst, d.r - pi.x, pi.x - (width_ - d.r)});
+    if (!py_ && lid_) worst = std::max(worst, pi.y - (height_ - d.r));
+    if (!py_ && (!hopper_ || !in_opening(pi.x))) worst = std::max(worst, d.r - pi.y);
+    if (hopper_)
+      for (const Vec2& c : corner_) worst = std::max(worst, d.r - norm(min_image(pi - c)));
+  }
+  return worst;
+}
+
+Diagnostics SimulationImpl::diagnostics() const {
+  Diagnostics dg;
+  for (const Disk& d : disks_) {
+    if (d.cell < 0) continue;
+    const Vec2 p = position_at(d, now_), v = velocity_at(d, now_);
+    dg.kinetic_energy += 0.5 * d.m * norm2(v);
+    dg.potential_energy -= d.m * (gx_ * p.x + gy_ * p.y);
+  }
+  dg.events = events_done_;
+  dg.collisions = collisions_;
+  dg.wall_collisions = wall_collisions_;
+  dg.exits = exits_;
+  dg.reflections = reflections_;
+  dg.reinsertions = reinsertions_;
+  dg.window_collisions = window_collisions_;
+  return dg;
+}
+
+std::size_t SimulationImpl::bytes() const {
+  return disks_.capacity() * sizeof(Disk) + events_.capacity() * sizeof(Event) +
+         queue_.size() * (sizeof(double) + 2 * sizeof(std::uint32_t)) + grid_.bytes() +
+         radius_.capacity() * sizeof(double) + species_.capacity() * sizeof(int) +
+         frame_.position.capacity() * 2 * sizeof(Vec2) + frame_.collisions.capacity() * sizeof(std::uint32_t) +
+         pair_log_.capacity() * sizeof(std::uint64_t) + frame_.pairs.capacity() * sizeof(PairCount);
+}
+
+// --- Simulation (pimpl)
+
+Simulation::Simulation(const SceneDesc& scene) : impl_(std::make_unique<SimulationImpl>(scene)) {}
+Simulation::~Simulation() = default;
+Simulation::Simulation(Simulation&&) noexcept = default;
+Simulation& Simulation::operator=(Simulation&&) noexcept = default;
+
+RunStats Simulation::run(const FrameSink& on_frame, const std::atomic<bool>* stop, const ProgressSink& progress) {
+  return impl_->run(impl_->scene_.duration, on_frame, stop, progress);
+}
+RunStats Simulation::run_until(double t_end, const FrameSink& on_frame, const std::atomic<bool>* stop,
+                               const ProgressSink& progress) {
+  return impl_->run(std::min(t_end, impl_->scene_.duration), on_frame, stop, progress);
+}
+Simulation::Simulation(std::unique_ptr<SimulationImpl> impl) : impl_(std::move(impl)) {}
+Simulation Simulation::clone() const { return Simulation(std::make_unique<SimulationImpl>(*impl_)); }
+const std::vector<double>& Simulation::radius() const { return impl_->radius_; }
+const std::vector<int>& Simulation::species() const { return impl_->species_; }
+const SceneDesc& Simulation::scene() const { return impl_->scene_; }
+double Simulation::time() const { return impl_->now_; }
+Diagnostics Simulation::diagnostics() const { return impl_->diagnostics(); }
+double Simulation::max_overlap() const { return impl_->max_overlap(); }
+std::size_t Simulation::bytes_allocated() const { return impl_->bytes(); }
+
+}  // namespace hopperflow::engine
