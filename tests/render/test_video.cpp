@@ -1,0 +1,187 @@
+// Movies decoded back with libavformat/libavcodec: every frame arrives
+// (frame count, duration), colours survive the BT.709 round trip (PSNR), the
+// stream is tagged BT.709, and failures leave no file under the final name.
+#include <gtest/gtest.h>
+
+extern "C" {
+#include <libavcodec/avcodec.h>
+#include <libavformat/avformat.h>
+#include <libswscale/swscale.h>
+}
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "core/error.h"
+#include "render/draw.h"
+#include "render/video_encoder.h"
+
+using namespace hopperflow;
+using namespace hopperflow::render;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path temp_dir() {
+  auto d = fs::temp_directory_path() / ("hopper_video_test_" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return d;
+}
+
+struct Decoded {
+  std::vector<Image> frames;
+  double duration = 0;  // seconds, from the container
+  AVColorPrimaries primaries = AVCOL_PRI_UNSPECIFIED;
+  AVColorSpace colorspace = AVCOL_SPC_UNSPECIFIED;
+  AVColorTransferCharacteristic trc = AVCOL_TRC_UNSPECIFIED;
+  AVColorRange range = AVCOL_RANGE_UNSPECIFIED;
+  std::string codec;
+};
+
+Decoded decode(const fs::path& path) {
+  Decoded out;
+  AVFormatContext* fmt = nullptr;
+  if (avformat_open_input(&fmt, path.c_str(), nullptr, nullptr) < 0) throw Error("cannot open " + path.string());
+  avformat_find_stream_info(fmt, nullptr);
+  const int si = av_find_best_stream(fmt, AVMEDIA_TYPE_VIDEO, -1, -1, nullptr, 0);
+  AVStream* st = fmt->streams[si];
+  out.duration = fmt->duration / static_cast<double>(AV_TIME_BASE);
+  out.primaries = st->codecpar->color_primaries;
+  out.colorspace = st->codecpar->color_space;
+  out.trc = st->codecpar->color_trc;
+  out.range = st->codecpar->color_range;
+  const AVCodec* dec = avcodec_find_decoder(st->codecpar->codec_id);
+  out.codec = dec->name;
+  AVCodecContext* c = avcodec_alloc_context3(dec);
+  avcodec_parameters_to_context(c, st->codecpar);
+  avcodec_open2(c, dec, nullptr);
+  AVPacket* pkt = av_packet_alloc();
+  AVFrame* f = av_frame_alloc();
+  SwsContext* sws = nullptr;
+  auto receive = [&] {
+    while (avcodec_receive_frame(c, f) == 0) {
+      if (!sws) {
+        sws = sws_getContext(f->width, f->height, static_cast<AVPixelFormat>(f->format), f->width, f->height,
+                             AV_PIX_FMT_RGBA, SWS_BILINEAR | SWS_ACCURATE_RND, nullptr, nullptr, nullptr);
+        sws_setColorspaceDetails(sws, sws_getCoefficients(SWS_CS_ITU709), 0, sws_getCoefficients(SWS_CS_ITU709), 1, 0,
+                                 1 << 16, 1 << 16);
+      }
+      Image img(f->width, f->height);
+      std::uint8_t* dst[1] = {img.pixels.data()};
+      const int stride[1] = {img.width * 4};
+      sws_scale(sws, f->data, f->linesize, 0, f->height, dst, stride);
+      out.frames.push_back(std::move(img));
+    }
+  };
+  while (av_read_frame(fmt, pkt) >= 0) {
+    if (pkt->stream_index == si) {
+      avcodec_send_packet(c, pkt);
+      receive();
+    }
+    av_packet_unref(pkt);
+  }
+  avcodec_send_packet(c, nullptr);
+  receive();
+  sws_freeContext(sws);
+  av_frame_free(&f);
+  av_packet_free(&pkt);
+  avcodec_free_context(&c);
+  avformat_close_input(&fmt);
+  return out;
+}
+
+double psnr(const Image& a, const Image& b) {
+  double se = 0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < a.pixels.size(); ++i) {
+    if (i % 4 == 3) continue;
+    const double d = static_cast<double>(a.pixels[i]) - b.pixels[i];
+    se += d * d;
+    ++n;
+  }
+  const double mse = se / n;
+  return mse == 0 ? 99.0 : 10 * std::log10(255.0 * 255.0 / mse);
+}
+
+// Frames with moving antialiased disks and smooth colours, like the movie.
+std::vector<Image> test_frames(int w, int h, int n) {
+  GlContext gl(w, h);
+  Canvas c(gl);
+  std::vector<Image> frames;
+  for (int k = 0; k < n; ++k) {
+    c.clear({0.95f, 0.95f, 0.95f, 1});
+    for (int i = 0; i < 12; ++i)
+      c.circle({20.0 + 25 * i + 3 * k, 60.0 + 20 * std::sin(0.3 * k + i)}, 11,
+               {0.1f + 0.07f * i, 0.3f, 0.9f - 0.06f * i, 1});
+    c.rect({0, h - 30.0}, {w * (k + 1.0) / n, double(h)}, {0.8f, 0.2f, 0.1f, 1});
+    frames.push_back(c.read());
+  }
+  return frames;
+}
+
+}  // namespace
+
+class VideoCodecs : public ::testing::TestWithParam<Codec> {};
+
+TEST_P(VideoCodecs, EveryFrameArrivesWithHighPsnr) {
+  const int n = 37, fps = 25;  // odd count: nothing may be lost in the encoder's delay
+  const auto frames = test_frames(320, 180, n);
+  const auto path = temp_dir() / (GetParam() == Codec::H264 ? "h264.mp4" : "mpeg4.mp4");
+  {
+    AsyncVideoEncoder enc(path, {.width = 320, .height = 180, .fps = fps, .codec = GetParam(), .crf = 18});
+    for (const auto& f : frames) enc.add_frame(f);
+    EXPECT_EQ(enc.finish(), n);
+  }
+  ASSERT_TRUE(fs::exists(path));
+  EXPECT_FALSE(fs::exists(temp_path_for(path)));
+  const Decoded d = decode(path);
+  EXPECT_EQ(d.codec, GetParam() == Codec::H264 ? "h264" : "mpeg4");
+  ASSERT_EQ(d.frames.size(), static_cast<std::size_t>(n));
+  EXPECT_NEAR(d.duration, static_cast<double>(n) / fps, 1.5 / fps);
+  EXPECT_EQ(d.primaries, AVCOL_PRI_BT709);
+  EXPECT_EQ(d.colorspace, AVCOL_SPC_BT709);
+  EXPECT_EQ(d.trc, AVCOL_TRC_BT709);
+  EXPECT_EQ(d.range, AVCOL_RANGE_MPEG);
+  double worst = 1e9;
+  for (int k = 0; k < n; ++k) worst = std::min(worst, psnr(frames[k], d.frames[k]));
+  EXPECT_GE(worst, 30.0);
+  RecordProperty("worst_psnr_db", std::to_string(worst));
+  std::printf("worst PSNR %.1f dB\n", worst);
+  fs::remove(path);
+}
+
+INSTANTIATE_TEST_SUITE_P(Movie, VideoCodecs, ::testing::Values(Codec::H264, Codec::MPEG4));
+
+TEST(Video, PngSequenceIsADirectoryOfExactFrames) {
+  const auto frames = test_frames(64, 48, 5);
+  const auto dir = temp_dir() / "seq";
+  VideoEncoder enc(dir, {.width = 64, .height = 48, .fps = 10, .codec = Codec::PNG});
+  for (const auto& f : frames) enc.add_frame(f);
+  EXPECT_FALSE(fs::exists(dir));  // only the temporary exists before finish()
+  enc.finish();
+  ASSERT_TRUE(fs::is_directory(dir));
+  for (int k = 0; k < 5; ++k) {
+    const auto back = read_png(dir / ("frame_00000" + std::to_string(k) + ".png"));
+    EXPECT_EQ(back.image.pixels, frames[k].pixels);
+  }
+  fs::remove_all(dir);
+}
+
+TEST(Video, FailuresLeaveNothingUnderTheFinalName) {
+  const auto path = temp_dir() / "broken.mp4";
+  {
+    VideoEncoder enc(path, {.width = 64, .height = 48, .fps = 25});
+    enc.add_frame(Image(64, 48, {10, 20, 30, 255}));
+    EXPECT_THROW(enc.add_frame(Image(32, 32)), Error);  // wrong size
+    EXPECT_TRUE(fs::exists(temp_path_for(path)));
+  }  // destroyed without finish(): the temporary goes
+  EXPECT_FALSE(fs::exists(path));
+  EXPECT_FALSE(fs::exists(temp_path_for(path)));
+  EXPECT_THROW(VideoEncoder(path, {.width = 63, .height = 48}), Error);           // odd size
+  EXPECT_THROW(VideoEncoder("/nonexistent-dir/m.mp4", {.width = 64, .height = 48}), Error);
+  EXPECT_THROW(parse_codec("h265"), Error);
+  EXPECT_EQ(parse_codec("mpeg4"), Codec::MPEG4);
+  VideoEncoder empty(path, {.width = 64, .height = 48});
+  EXPECT_THROW(empty.finish(), Error);  // no frames
+}
