@@ -1,9 +1,161 @@
-// Placeholder until the owner of `hopper info` lands it.
+// `hopper info RUN.h5 [--json]`: what a run file holds — scene, progress,
+// event counts and the mean flow velocity in the analysis region.
+#include <fmt/core.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
 #include "app/commands.h"
 #include "core/error.h"
+#include "io/run_reader.h"
 
 namespace hopperflow::app {
-void add_info_command(CLI::App& app) {
-  app.add_subcommand("info", "(not yet available)")->callback([] { throw Error("'hopper info' is not implemented yet"); });
+namespace {
+
+// Mean v_y over the analysis region (boxes whose centres have y in
+// region_y and x in [wall_margin, W - wall_margin]), weighted by the number
+// of disks in each box, over the frames from `first` on. Streams the fields.
+struct FlowVelocity {
+  double mean_vy = 0.0;
+  std::int64_t first_frame = 0, frames = 0;
+  bool after_discard = true;
+};
+
+FlowVelocity mean_flow_velocity(const io::RunReader& run) {
+  const SceneDesc& s = run.scene();
+  const FieldGrid& g = run.grid();
+  FlowVelocity out;
+  const auto& times = run.frame_times();
+  while (out.first_frame < run.frame_count() && times[out.first_frame] < s.discard) ++out.first_frame;
+  if (out.first_frame >= run.frame_count()) out.first_frame = 0, out.after_discard = false;
+  out.frames = run.frame_count() - out.first_frame;
+
+  std::vector<std::size_t> boxes;
+  for (int iy = 0; iy < g.ny; ++iy)
+    for (int ix = 0; ix < g.nx; ++ix) {
+      double x = g.x_center(ix), y = g.y_center(iy);
+      if (y >= s.region_y0 && y <= s.region_y1 && x >= s.wall_margin && x <= s.width - s.wall_margin)
+        boxes.push_back(g.index(ix, iy));
+    }
+  double sum = 0, weight = 0;
+  const std::int64_t block = 512;
+  for (std::int64_t f0 = out.first_frame; f0 < run.frame_count(); f0 += block) {
+    std::int64_t n = std::min(block, run.frame_count() - f0);
+    auto vy = run.read_field("vy", f0, n), count = run.read_field("count", f0, n);
+    for (std::int64_t k = 0; k < n; ++k)
+      for (std::size_t b : boxes) {
+        std::size_t i = static_cast<std::size_t>(k) * g.size() + b;
+        sum += static_cast<double>(vy[i]) * count[i];
+        weight += count[i];
+      }
+  }
+  out.mean_vy = weight > 0 ? sum / weight : 0.0;
+  return out;
 }
+
+nlohmann::json info_json(const io::RunReader& run) {
+  const SceneDesc& s = run.scene();
+  const io::RunStatus& st = run.status();
+  std::int64_t frames = run.frame_count();
+  auto last = [&](std::string_view series) -> std::uint64_t {
+    if (frames == 0) return 0;
+    auto v = run.read_series(series);
+    return static_cast<std::uint64_t>(v.back());
+  };
+  double time = frames > 0 ? run.frame_times().back() + run.tau() : 0.0;
+  std::uint64_t events = frames > 0 ? last("events") : st.events;
+  std::uint64_t collisions = frames > 0 ? last("collisions") : st.collisions;
+  FlowVelocity flow = mean_flow_velocity(run);
+  std::error_code ec;
+  auto bytes = std::filesystem::file_size(run.path(), ec);
+
+  nlohmann::json j;
+  j["file"] = run.path().string();
+  j["file_bytes"] = ec ? 0 : bytes;
+  j["complete"] = st.complete;
+  j["stop_reason"] = st.stop_reason;
+  j["scene"] = {{"name", s.name},
+                {"source", s.source_path},
+                {"width", s.width},
+                {"height", s.height},
+                {"base", s.base == BaseKind::Hopper ? "hopper" : "closed"},
+                {"opening", s.opening},
+                {"restitution", s.restitution},
+                {"wall_tangential", s.wall_tangential},
+                {"wall_normal", s.wall_normal},
+                {"reflect_probability", s.reflect_probability},
+                {"u_cut", s.u_cut},
+                {"duration", s.duration},
+                {"tau", s.tau},
+                {"seed", s.seed},
+                {"discard", s.discard},
+                {"region_y", {s.region_y0, s.region_y1}},
+                {"wall_margin", s.wall_margin}};
+  j["particles"] = run.particle_count();
+  j["frames"] = frames;
+  j["trajectory_frames"] = run.trajectory_frames().size();
+  j["time"] = time;
+  j["duration"] = s.duration;
+  j["events"] = events;
+  j["collisions"] = collisions;
+  j["wall_collisions"] = last("wall_collisions");
+  j["exits"] = last("exits");
+  j["reflections"] = last("reflections");
+  j["reinsertions"] = last("reinsertions");
+  j["wall_seconds"] = st.wall_seconds;
+  j["events_per_second"] = st.wall_seconds > 0 ? static_cast<double>(st.events) / st.wall_seconds : 0.0;
+  j["collisions_per_second"] = st.wall_seconds > 0 ? static_cast<double>(st.collisions) / st.wall_seconds : 0.0;
+  j["mean_vy"] = flow.mean_vy;
+  j["mean_vy_frames"] = flow.frames;
+  j["mean_vy_over"] = flow.after_discard ? "frames after discard" : "all frames (run shorter than discard)";
+  return j;
+}
+
+void print_text(const nlohmann::json& j) {
+  const auto& s = j["scene"];
+  fmt::print("{}: {} run of scene '{}'{}\n", j["file"].get<std::string>(),
+             j["complete"].get<bool>() ? "complete" : "INCOMPLETE", s["name"].get<std::string>(),
+             j["complete"].get<bool>() ? ""
+             : fmt::format(" (stopped: {})", j["stop_reason"].get<std::string>().empty()
+                                                  ? "no reason recorded"
+                                                  : j["stop_reason"].get<std::string>()));
+  fmt::print("  scene      {} disks, box {:g} x {:g}, {} base, opening {:g}, mu = {:g}, mu_wall = {:g}, p = {:g}, "
+             "seed {}\n",
+             j["particles"].get<std::int64_t>(), s["width"].get<double>(), s["height"].get<double>(),
+             s["base"].get<std::string>(), s["opening"].get<double>(), s["restitution"].get<double>(),
+             s["wall_tangential"].get<double>(), s["reflect_probability"].get<double>(), s["seed"].get<std::uint64_t>());
+  fmt::print("  frames     {} (tau = {:g}; {} with positions), simulated time {:g} of {:g}\n",
+             j["frames"].get<std::int64_t>(), s["tau"].get<double>(), j["trajectory_frames"].get<std::size_t>(),
+             j["time"].get<double>(), j["duration"].get<double>());
+  fmt::print("  events     {} ({} disk-disk collisions, {} wall collisions)\n", j["events"].get<std::uint64_t>(),
+             j["collisions"].get<std::uint64_t>(), j["wall_collisions"].get<std::uint64_t>());
+  fmt::print("  outlet     {} exits, {} reflections, {} re-insertions\n", j["exits"].get<std::uint64_t>(),
+             j["reflections"].get<std::uint64_t>(), j["reinsertions"].get<std::uint64_t>());
+  auto region = s["region_y"];
+  fmt::print("  flow       mean v_y = {:.4f} in y in [{:g}, {:g}], {:g} from the walls, over {} {}\n",
+             j["mean_vy"].get<double>(), region[0].get<double>(), region[1].get<double>(),
+             s["wall_margin"].get<double>(), j["mean_vy_frames"].get<std::int64_t>(),
+             j["mean_vy_over"].get<std::string>());
+  fmt::print("  speed      {:.2f} M events/s ({:.2f} M collisions/s) over {:.1f} s wall time\n",
+             j["events_per_second"].get<double>() / 1e6, j["collisions_per_second"].get<double>() / 1e6,
+             j["wall_seconds"].get<double>());
+  fmt::print("  file       {:.2f} MB\n", static_cast<double>(j["file_bytes"].get<std::uintmax_t>()) / 1e6);
+}
+
+}  // namespace
+
+void add_info_command(CLI::App& app) {
+  auto path = std::make_shared<std::string>();
+  auto json = std::make_shared<bool>(false);
+  auto* cmd = app.add_subcommand("info", "Summarise a run file (scene, frames, events, flow velocity)");
+  cmd->add_option("run", *path, "Run file (.h5, or an unfinished .h5.part)")->required();
+  cmd->add_flag("--json", *json, "Print the summary as JSON");
+  cmd->callback([path, json] {
+    io::RunReader run(*path);
+    nlohmann::json j = info_json(run);
+    if (*json) fmt::print("{}\n", j.dump(2));
+    else print_text(j);
+  });
+}
+
 }  // namespace hopperflow::app
