@@ -14,12 +14,11 @@
 #include <vector>
 
 #include "render/plot/ticks.h"
+#include "render/text.h"
 
 namespace hopperflow::render::plot {
 
-struct Color {
-  float r = 0, g = 0, b = 0, a = 1;
-};
+using Color = render::Color;  // straight-alpha sRGB in [0, 1]
 
 enum class Marker { None, Circle, Square, TriangleUp, Diamond, TriangleDown };
 enum class Line { None, Solid, Dashed };

@@ -158,11 +158,12 @@ TextExtent measure_text(const TextMeasure& m, std::string_view markup, double px
   TextExtent e;
   for (const auto& run : parse_rich_text(markup)) {
     double rpx = px * run_scale(run.level), rise = run_rise(run.level) * px;
-    e.width += m.advance(run.text, rpx);
-    e.ascent = std::max(e.ascent, m.ascent(rpx) + rise);
-    e.descent = std::max(e.descent, m.descent(rpx) - rise);
+    TextExtent r = m.extent(run.text, rpx);
+    e.width += r.width;
+    if (r.ascent + r.descent <= 0) continue;  // blanks have no ink
+    e.ascent = std::max(e.ascent, r.ascent + rise);
+    e.descent = std::max(e.descent, r.descent - rise);
   }
-  if (e.ascent == 0 && e.descent == 0) e.ascent = m.ascent(px), e.descent = m.descent(px);
   return e;
 }
 
@@ -275,7 +276,7 @@ FigureLayout layout_figure(const Figure& fig, const RenderOptions& opt, const Te
   bool maps = std::all_of(fig.panels.begin(), fig.panels.end(), [](const Axes& a) { return a.map.has_value(); });
   int n = static_cast<int>(fig.panels.size());
   double panel_w = maps ? opt.map_panel_width : static_cast<double>(opt.width) / n;
-  lay.width = static_cast<int>(std::lround(panel_w * n));
+  const double xtick_gap = 0.5 * F;  // below the frame: clears the lowest y tick label
 
   // Pass 1: limits, y ticks and margins per panel; the plot boxes share one
   // width and height so panels line up.
@@ -290,7 +291,7 @@ FigureLayout layout_figure(const Figure& fig, const RenderOptions& opt, const Te
     std::tie(pl.lo_y, pl.hi_y) = axis_limits(ax, false);
     if (ax.map) aspect = (pl.hi_y - pl.lo_y) / (pl.hi_x - pl.lo_x);
   }
-  for (int pass = 0; pass < 2; ++pass) {
+  for (int pass = 0; pass < 4; ++pass) {
     double est_w = std::isfinite(plot_w) ? plot_w : panel_w - 8 * F;
     double est_h = est_w * aspect;
     plot_w = std::numeric_limits<double>::infinity();
@@ -306,23 +307,30 @@ FigureLayout layout_figure(const Figure& fig, const RenderOptions& opt, const Te
       if (ax.map) {
         pl.edges = map_levels(*ax.map);
         AxisSpec cspec{ax.map->colorbar_label, Scale::Linear, {}, {}};
-        pl.cticks = fitted_ticks(m, cspec, pl.edges.front(), pl.edges.back(), std::min(est_h, 14.0 * F), F, false);
+        pl.cticks = fitted_ticks(m, cspec, pl.edges.front(), pl.edges.back(), est_h, F, false);
         std::string clabel = with_multiplier(ax.map->colorbar_label, pl.cticks.multiplier);
         mg.right = 0.7 * F + 0.9 * F + sz.gap() + max_label_width(m, pl.cticks, F) + sz.gap() +
                    text_height(m, clabel, LF) + sz.pad();
       } else {
-        mg.right = std::max(sz.pad() + 0.2 * F, 0.6 * F * 1.5);
+        // The last x tick label may stick out half its width past the frame.
+        Ticks xt = fitted_ticks(m, ax.x, pl.lo_x, pl.hi_x, est_w, F, true);
+        double half = xt.labels.empty() ? 0 : measure_text(m, xt.labels.back(), F).width / 2;
+        mg.right = std::max(0.6 * F, half + sz.pad());
       }
       double head = std::max(text_height(m, ax.title, LF), text_height(m, ax.tag, LF));
       mg.top = head > 0 ? sz.pad() + head + sz.gap() : 0.8 * F;
       std::string xlabel = ax.x.label;
-      mg.bottom = sz.gap() + text_height(m, "0123456789", F) + sz.gap() + 0.3 * F +
+      mg.bottom = xtick_gap + text_height(m, "0123456789", F) + sz.gap() + 0.3 * F +
                   (xlabel.empty() ? 0 : text_height(m, xlabel + "×10^{3}", LF)) + sz.pad();
       plot_w = std::min(plot_w, panel_w - mg.left - mg.right);
       top = std::max(top, mg.top);
       bottom = std::max(bottom, mg.bottom);
     }
+    // Map panels are as wide as their labels need: widen rather than squeeze the map.
+    if (maps && plot_w < 9 * F) panel_w += 9 * F - plot_w;
+    else if (pass >= 1) break;
   }
+  lay.width = static_cast<int>(std::lround(panel_w * n));
   if (plot_w < 4 * F) throw Error(fmt::format("plot: figure '{}' is too narrow for its labels ({} px panels)",
                                               fig.name, panel_w));
   double plot_h = plot_w * aspect;
@@ -338,11 +346,11 @@ FigureLayout layout_figure(const Figure& fig, const RenderOptions& opt, const Te
     p.plot = {ox + pl.margin.left, top, plot_w, plot_h};
     p.x = {ax.x.scale, pl.lo_x, pl.hi_x, p.plot.x, p.plot.right()};
     p.y = {ax.y.scale, pl.lo_y, pl.hi_y, p.plot.bottom(), p.plot.y};
-    p.yticks = fitted_ticks(m, ax.y, pl.lo_y, pl.hi_y, plot_h, F, false);
+    p.yticks = pl.yticks;  // the ticks the margins were measured with
     p.xticks = fitted_ticks(m, ax.x, pl.lo_x, pl.hi_x, plot_w, F, true);
 
     for (std::size_t k = 0; k < p.xticks.major.size(); ++k)
-      p.texts.push_back(place_text(m, p.xticks.labels[k], F, p.x.to_px(p.xticks.major[k]), p.plot.bottom() + sz.gap(),
+      p.texts.push_back(place_text(m, p.xticks.labels[k], F, p.x.to_px(p.xticks.major[k]), p.plot.bottom() + xtick_gap,
                                    HAlign::Center, VAlign::Top));
     for (std::size_t k = 0; k < p.yticks.major.size(); ++k)
       p.texts.push_back(place_text(m, p.yticks.labels[k], F, p.plot.x - sz.gap(), p.y.to_px(p.yticks.major[k]),
@@ -352,7 +360,7 @@ FigureLayout layout_figure(const Figure& fig, const RenderOptions& opt, const Te
     double xtick_h = text_height(m, "0123456789", F);
     if (!xlabel.empty())
       p.texts.push_back(place_text(m, xlabel, LF, p.plot.x + plot_w / 2,
-                                   p.plot.bottom() + sz.gap() + xtick_h + sz.gap() + 0.3 * F, HAlign::Center,
+                                   p.plot.bottom() + xtick_gap + xtick_h + sz.gap() + 0.3 * F, HAlign::Center,
                                    VAlign::Top));
     if (!ylabel.empty()) {
       double ytick_w = max_label_width(m, p.yticks, F);
@@ -368,12 +376,12 @@ FigureLayout layout_figure(const Figure& fig, const RenderOptions& opt, const Te
     if (ax.map) {
       p.has_colorbar = true;
       ColorbarLayout& cb = p.colorbar;
-      double bar_h = std::min(plot_h, 16.0 * F);
+      double bar_h = plot_h;
       cb.bar = {p.plot.right() + 0.7 * F, p.plot.y + (plot_h - bar_h) / 2, 0.9 * F, bar_h};
       cb.edges = pl.edges;
       cb.axis = {Scale::Linear, cb.edges.front(), cb.edges.back(), cb.bar.bottom(), cb.bar.y};
       AxisSpec cspec{ax.map->colorbar_label, Scale::Linear, {}, {}};
-      cb.ticks = fitted_ticks(m, cspec, cb.axis.lo, cb.axis.hi, bar_h, F, false);
+      cb.ticks = pl.cticks;
       for (std::size_t k = 0; k < cb.ticks.major.size(); ++k)
         p.texts.push_back(place_text(m, cb.ticks.labels[k], F, cb.bar.right() + sz.gap(),
                                      cb.axis.to_px(cb.ticks.major[k]), HAlign::Left, VAlign::Middle));

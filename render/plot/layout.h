@@ -14,14 +14,18 @@
 
 namespace hopperflow::render::plot {
 
-// Font metrics the layout needs; backed by FreeType in plot_render.cpp and by
-// a fixed-width stub in tests.
+// Measured extent of text: advance width, ink ascent above and ink descent
+// below the baseline, in px.
+struct TextExtent {
+  double width = 0, ascent = 0, descent = 0;
+};
+
+// Font metrics the layout needs (ink extents of one run of text); backed by
+// FreeType in plot_render.h (FontMeasure).
 class TextMeasure {
  public:
   virtual ~TextMeasure() = default;
-  virtual double advance(std::string_view utf8, double px) const = 0;  // pen advance of a run
-  virtual double ascent(double px) const { return 0.76 * px; }
-  virtual double descent(double px) const { return 0.24 * px; }
+  virtual TextExtent extent(std::string_view utf8, double px) const = 0;
 };
 
 struct Rect {
@@ -34,11 +38,7 @@ struct Rect {
   bool contains(double px, double py) const { return px >= x && px <= right() && py >= y && py <= bottom(); }
 };
 
-// Measured extent of rich text at base size px: advance width, ascent above
-// and descent below the baseline (sub/superscripts included).
-struct TextExtent {
-  double width = 0, ascent = 0, descent = 0;
-};
+// Extent of rich text at base size px, sub/superscripts included.
 TextExtent measure_text(const TextMeasure& m, std::string_view markup, double px);
 
 enum class HAlign { Left, Center, Right };

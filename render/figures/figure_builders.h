@@ -1,0 +1,56 @@
+#pragma once
+// Internals of render/figures: one builder per paper figure and the helpers
+// they share (grouping runs by flow rate, averaging curves of an ensemble).
+#include <string>
+#include <vector>
+
+#include "analysis/results.h"
+#include "render/figures/figures.h"
+
+namespace hopperflow::render::figures::detail {
+
+// The runs at one opening, labelled by their flow speed; fastest first in
+// flow_groups() (the paper's "from fast to slow flow").
+struct FlowGroup {
+  double opening = analysis::kNaN;
+  analysis::Value v_flow;
+  std::vector<const analysis::RunAnalysis*> runs;
+  const analysis::EnsemblePoint* ensemble = nullptr;  // null if the sweep has no ensembles
+  std::string label;  // legend text, e.g. "v_{flow} = 0.60"
+  std::string name;   // CSV name, e.g. "v_flow=0.60"
+};
+std::vector<FlowGroup> flow_groups(const analysis::SweepAnalysis& sweep);
+
+// x, y and one-sigma errors of a curve; the mean over the group's runs when
+// they share the x values (error = standard error), else the first run's curve.
+struct Curve {
+  std::vector<double> x, y, err;
+};
+Curve autocorrelation_curve(const FlowGroup& g, analysis::Quantity q);
+Curve spatial_curve(const FlowGroup& g, analysis::Quantity q, analysis::Axis axis);
+
+// Symbols and units shared by the figures.
+std::string symbol(analysis::Quantity q);  // "v_x", "σ_{xy}", ...
+std::string correlation_label(analysis::Quantity q, const char* arg);  // "⟨v_y(t)v_y(0)⟩" for arg "t"
+inline constexpr const char* kTimeLabel = "t  (√(d/g))";
+inline constexpr const char* kInvFlowLabel = "1/v_{flow}  (1/√(gd))";
+
+// A plan that was not drawn, with its reason.
+FigurePlan skipped(int number, std::string name, std::string caption, std::string why);
+
+FigurePlan velocity_maps(const std::vector<FlowGroup>& groups);                   // fig 1
+FigurePlan stress_maps(const std::vector<FlowGroup>& groups);                     // fig 2
+FigurePlan momentum_balance(const std::vector<FlowGroup>& groups);                // fig 3
+FigurePlan autocorrelation_figure(int number, const std::vector<FlowGroup>& groups,
+                                  analysis::Quantity q);                          // figs 4-6
+FigurePlan tau_vs_inverse_flow(const analysis::SweepAnalysis& sweep,
+                               const std::vector<FlowGroup>& groups);             // fig 7
+FigurePlan spatial_figure(int number, const std::vector<FlowGroup>& groups,
+                          analysis::Quantity q);                                  // figs 8, 10
+FigurePlan vx_vy_spatial(const std::vector<FlowGroup>& groups);                   // fig 9
+FigurePlan lambda_vs_inverse_flow(const std::vector<FlowGroup>& groups);          // fig 11
+FigurePlan vy_correlation_scaled(const std::vector<FlowGroup>& groups);           // fig 12
+FigurePlan power_laws(const analysis::SweepAnalysis& sweep,
+                      const std::vector<FlowGroup>& groups);                      // fig 13
+
+}  // namespace hopperflow::render::figures::detail

@@ -1,0 +1,104 @@
+// Figures 1 and 2: time-averaged velocity and stress maps of the whole hopper.
+#include <fmt/core.h>
+
+#include <cmath>
+
+#include "render/figures/figure_builders.h"
+
+namespace hopperflow::render::figures::detail {
+namespace {
+
+using analysis::RunAnalysis;
+
+// The paper shows its maps for the slowest flow: the last group.
+const RunAnalysis* map_run(const std::vector<FlowGroup>& groups) {
+  for (auto it = groups.rbegin(); it != groups.rend(); ++it)
+    for (const auto* r : it->runs)
+      if (r->fields.grid.size() > 0 && r->fields.vy.size() == r->fields.grid.size()) return r;
+  return nullptr;
+}
+
+struct MapField {
+  const char* field;   // CSV name
+  std::string title;   // symbol above the map
+  std::string label;   // colorbar label with units
+  bool signed_by_symmetry;  // v_x and σ_xy change sign across the hopper
+};
+
+plot::Axes map_panel(const RunAnalysis& run, const std::vector<double>& values, const MapField& f, std::string tag,
+                     bool blank_empty_boxes) {
+  const FieldGrid& g = run.fields.grid;
+  plot::Map m;
+  m.nx = g.nx;
+  m.ny = g.ny;
+  m.x0 = 0;
+  m.x1 = g.nx * g.box;
+  m.y0 = 0;
+  m.y1 = g.ny * g.box;
+  m.field = f.field;
+  m.colorbar_label = f.label;
+  m.values = values;
+  if (blank_empty_boxes)  // a mean velocity of no disks is no data
+    for (std::size_t i = 0; i < m.values.size() && i < run.fields.count.size(); ++i)
+      if (!(run.fields.count[i] > 0)) m.values[i] = analysis::kNaN;
+  double lo = INFINITY, hi = -INFINITY;
+  for (double v : m.values)
+    if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+  // Diverging (symmetric about 0) for signed fields; sequential when the data keep one sign.
+  double minority = std::min(std::abs(std::min(lo, 0.0)), std::abs(std::max(hi, 0.0)));
+  double majority = std::max(std::abs(lo), std::abs(hi));
+  m.diverging = f.signed_by_symmetry || minority > 0.05 * majority;
+  m.colormap = "viridis";
+  m.levels = 14;
+  const auto& reg = run.region;
+  if (reg.ix1 >= reg.ix0 && reg.iy1 >= reg.iy0)
+    m.outlines.push_back({reg.ix0 * g.box, reg.iy0 * g.box, (reg.ix1 + 1) * g.box, (reg.iy1 + 1) * g.box, ""});
+  plot::Axes ax;
+  ax.x.label = "x  (d)";
+  ax.y.label = "y  (d)";
+  ax.tag = std::move(tag);
+  ax.title = f.title;
+  ax.map = std::move(m);
+  return ax;
+}
+
+std::vector<std::string> map_notes(const RunAnalysis& run) {
+  const auto& reg = run.region;
+  return {fmt::format("run: {} (opening A = {}, v_flow = {:.4g}), {} frames averaged", run.path, run.opening,
+                      run.v_flow.value, run.fields.frames),
+          fmt::format("dashed rectangle: region of analysis, boxes x in [{}, {}], y in [{}, {}] (d)",
+                      reg.ix0 * run.fields.grid.box, (reg.ix1 + 1) * run.fields.grid.box,
+                      reg.iy0 * run.fields.grid.box, (reg.iy1 + 1) * run.fields.grid.box)};
+}
+
+}  // namespace
+
+FigurePlan velocity_maps(const std::vector<FlowGroup>& groups) {
+  const char* name = "fig01_velocity_maps";
+  const char* caption = "time-averaged v_y (a) and v_x (b) over the whole hopper, region of analysis marked";
+  const RunAnalysis* run = map_run(groups);
+  if (!run) return skipped(1, name, caption, "no time-averaged velocity fields in the analysis");
+  plot::Figure fig;
+  fig.name = name;
+  fig.panels.push_back(map_panel(*run, run->fields.vy, {"vy", "v_y", "v_y  (√(gd))", false}, "(a)", true));
+  fig.panels.push_back(map_panel(*run, run->fields.vx, {"vx", "v_x", "v_x  (√(gd))", true}, "(b)", true));
+  fig.notes = map_notes(*run);
+  return {1, name, caption, std::move(fig), {}};
+}
+
+FigurePlan stress_maps(const std::vector<FlowGroup>& groups) {
+  const char* name = "fig02_stress_maps";
+  const char* caption = "time-averaged collisional stress σ_xx (a), σ_xy (b), σ_yy (c) over the whole hopper";
+  const RunAnalysis* run = map_run(groups);
+  if (!run || run->fields.sxx.size() != run->fields.grid.size())
+    return skipped(2, name, caption, "no time-averaged stress fields in the analysis");
+  plot::Figure fig;
+  fig.name = name;
+  fig.panels.push_back(map_panel(*run, run->fields.sxx, {"sxx", "σ_{xx}", "σ_{xx}  (mg/d)", false}, "(a)", false));
+  fig.panels.push_back(map_panel(*run, run->fields.sxy, {"sxy", "σ_{xy}", "σ_{xy}  (mg/d)", true}, "(b)", false));
+  fig.panels.push_back(map_panel(*run, run->fields.syy, {"syy", "σ_{yy}", "σ_{yy}  (mg/d)", false}, "(c)", false));
+  fig.notes = map_notes(*run);
+  return {2, name, caption, std::move(fig), {}};
+}
+
+}  // namespace hopperflow::render::figures::detail

@@ -1,0 +1,350 @@
+#include "render/plot/plot_render.h"
+
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <optional>
+
+#include "core/error.h"
+#include "render/colormap.h"
+#include "render/draw.h"
+#include "render/gl_context.h"
+#include "render/plot/rich_text.h"
+
+namespace hopperflow::render::plot {
+
+struct FontMeasure::Impl {
+  std::map<long, std::unique_ptr<render::Font>> fonts;  // by size in 1/64 px
+};
+
+FontMeasure::FontMeasure() : impl_(std::make_unique<Impl>()) {}
+FontMeasure::~FontMeasure() = default;
+
+render::Font& FontMeasure::font(double px) const {
+  long key = std::lround(px * 64);
+  auto& f = impl_->fonts[key];
+  if (!f) f = std::make_unique<render::Font>(key / 64.0);
+  return *f;
+}
+TextExtent FontMeasure::extent(std::string_view utf8, double px) const {
+  render::TextExtent e = font(px).measure(utf8);
+  return {e.width, e.ascent, e.descent};
+}
+
+namespace {
+
+const Color kBlack{0, 0, 0, 1};
+const Color kFrame{0.1f, 0.1f, 0.1f, 1};
+
+// Liang–Barsky clip of segment a–b to rectangle r; false if nothing is left.
+bool clip_segment(Vec2& a, Vec2& b, const Rect& r) {
+  double t0 = 0, t1 = 1;
+  double dx = b.x - a.x, dy = b.y - a.y;
+  const double p[4] = {-dx, dx, -dy, dy};
+  const double q[4] = {a.x - r.x, r.right() - a.x, a.y - r.y, r.bottom() - a.y};
+  for (int i = 0; i < 4; ++i) {
+    if (p[i] == 0) {
+      if (q[i] < 0) return false;
+      continue;
+    }
+    double t = q[i] / p[i];
+    if (p[i] < 0) t0 = std::max(t0, t);
+    else t1 = std::min(t1, t);
+    if (t0 > t1) return false;
+  }
+  Vec2 a0 = a;
+  a = {a0.x + t0 * dx, a0.y + t0 * dy};
+  b = {a0.x + t1 * dx, a0.y + t1 * dy};
+  return true;
+}
+
+class Painter {
+ public:
+  Painter(Canvas& c, const FontMeasure& m, const RenderOptions& opt) : c_(c), m_(m), opt_(opt) {
+    unit_ = opt.font_px / 28.0;
+  }
+
+  double u(double px) const { return px * unit_; }
+
+  // Canvas batches draws per texture; flushing whenever the texture changes
+  // keeps a single batch pending (works around Canvas dropping all but the
+  // last batch of a flush, see the report to the render engineer).
+  void use_texture(const void* key) {
+    if (key != texture_) c_.flush();
+    texture_ = key;
+  }
+  void shapes() { use_texture(nullptr); }
+
+  void text(const TextItem& t) {
+    double pen = 0;
+    for (const auto& run : parse_rich_text(t.markup)) {
+      double rpx = t.px * run_scale(run.level), rise = run_rise(run.level) * t.px;
+      render::Font& f = m_.font(rpx);
+      use_texture(&f);
+      Vec2 at = t.vertical ? Vec2{t.baseline_x - rise, t.baseline_y - pen} : Vec2{t.baseline_x + pen, t.baseline_y - rise};
+      c_.text(f, run.text, at, t.color, {.h = render::HAlign::Left, .v = render::VAlign::Baseline, .rotated = t.vertical});
+      pen += f.measure(run.text).width;
+    }
+  }
+
+  // A polyline through `pts`, clipped to `clip`, solid or dashed.
+  void path(const std::vector<Vec2>& pts, double width, Color color, Line style, const Rect& clip) {
+    shapes();
+    if (style == Line::None) return;
+    double dash = u(16), gap = u(10), phase = 0;
+    for (std::size_t i = 1; i < pts.size(); ++i) {
+      Vec2 a = pts[i - 1], b = pts[i];
+      if (!clip_segment(a, b, clip)) continue;
+      if (style == Line::Solid) {
+        c_.line(a, b, width, color);
+        continue;
+      }
+      double len = norm(b - a);
+      if (len <= 0) continue;
+      Vec2 dir = (1.0 / len) * (b - a);
+      double s = 0;
+      while (s < len) {
+        double period = dash + gap;
+        double in = std::fmod(phase, period);
+        if (in < dash) {
+          double e = std::min(len, s + dash - in);
+          c_.line(a + s * dir, a + e * dir, width, color);
+          phase += e - s;
+          s = e;
+        } else {
+          double e = std::min(len, s + period - in);
+          phase += e - s;
+          s = e;
+        }
+      }
+    }
+  }
+
+  void marker(Vec2 p, Marker kind, double size, Color color, bool filled) {
+    shapes();
+    double r = size / 2, w = u(2.5);
+    auto poly = [&](std::vector<Vec2> v) {
+      if (filled)
+        for (std::size_t i = 1; i + 1 < v.size(); ++i) c_.triangle(v[0], v[i], v[i + 1], color);
+      else
+        c_.polyline(v, w, color, true);
+    };
+    switch (kind) {
+      case Marker::None: return;
+      case Marker::Circle:
+        if (filled) c_.circle(p, r, color);
+        else c_.circle_outline(p, r - w / 2, w, color);
+        return;
+      case Marker::Square: {
+        double h = r * 0.86;
+        poly({{p.x - h, p.y - h}, {p.x + h, p.y - h}, {p.x + h, p.y + h}, {p.x - h, p.y + h}});
+        return;
+      }
+      case Marker::TriangleUp:
+        poly({{p.x, p.y - 1.1 * r}, {p.x + r, p.y + 0.65 * r}, {p.x - r, p.y + 0.65 * r}});
+        return;
+      case Marker::TriangleDown:
+        poly({{p.x, p.y + 1.1 * r}, {p.x - r, p.y - 0.65 * r}, {p.x + r, p.y - 0.65 * r}});
+        return;
+      case Marker::Diamond:
+        poly({{p.x, p.y - 1.15 * r}, {p.x + 0.85 * r, p.y}, {p.x, p.y + 1.15 * r}, {p.x - 0.85 * r, p.y}});
+        return;
+    }
+  }
+
+  void series(const Series& s, const PanelLayout& p) {
+    shapes();
+    std::size_t n = std::min(s.x.size(), s.y.size());
+    double lw = s.kind == SeriesKind::Fit ? u(opt_.line_px * 0.8) : u(opt_.line_px);
+    // Error bars first, under the markers.
+    for (std::size_t i = 0; i < n && i < s.yerr.size(); ++i) {
+      double e = s.yerr[i];
+      if (!(e > 0) || !p.x.in_range(s.x[i]) || !p.y.in_range(s.y[i])) continue;
+      double px = p.x.to_px(s.x[i]);
+      double lo = s.y[i] - e, hi = s.y[i] + e;
+      double ptop = p.y.to_px(hi);
+      double pbot = p.y.scale == Scale::Log && lo <= 0 ? p.plot.bottom() : p.y.to_px(lo);
+      Vec2 a{px, ptop}, b{px, pbot};
+      if (!clip_segment(a, b, p.plot)) continue;
+      double cap = u(7);
+      c_.line(a, b, u(2), s.style.color);
+      if (ptop >= p.plot.y) c_.line({px - cap, ptop}, {px + cap, ptop}, u(2), s.style.color);
+      if (pbot <= p.plot.bottom()) c_.line({px - cap, pbot}, {px + cap, pbot}, u(2), s.style.color);
+    }
+    // Lines: broken where a point cannot be shown.
+    std::vector<Vec2> run;
+    auto flush = [&] {
+      path(run, lw, s.style.color, s.style.line, p.plot);
+      run.clear();
+    };
+    for (std::size_t i = 0; i < n; ++i) {
+      bool ok = std::isfinite(s.x[i]) && std::isfinite(s.y[i]) && (p.x.scale == Scale::Linear || s.x[i] > 0) &&
+                (p.y.scale == Scale::Linear || s.y[i] > 0);
+      if (!ok) {
+        flush();
+        continue;
+      }
+      run.push_back({p.x.to_px(s.x[i]), p.y.to_px(s.y[i])});
+    }
+    flush();
+    if (s.style.marker == Marker::None) return;
+    for (std::size_t i = 0; i < n; ++i)
+      if (p.x.in_range(s.x[i]) && p.y.in_range(s.y[i]))
+        marker({p.x.to_px(s.x[i]), p.y.to_px(s.y[i])}, s.style.marker, u(opt_.marker_px), s.style.color,
+               s.style.filled);
+  }
+
+  void ticks(const PanelLayout& p, bool mirror) {
+    shapes();
+    const Rect& b = p.plot;
+    double major = p.tick_px, minor = p.tick_px * 0.55, w = u(2);
+    auto xtick = [&](double v, double len) {
+      if (!p.x.in_range(v)) return;
+      double x = p.x.to_px(v);
+      c_.line({x, b.bottom()}, {x, b.bottom() - len}, w, kFrame);
+      if (mirror) c_.line({x, b.y}, {x, b.y + len}, w, kFrame);
+    };
+    auto ytick = [&](double v, double len) {
+      if (!p.y.in_range(v)) return;
+      double y = p.y.to_px(v);
+      c_.line({b.x, y}, {b.x + len, y}, w, kFrame);
+      if (mirror) c_.line({b.right(), y}, {b.right() - len, y}, w, kFrame);
+    };
+    for (double v : p.xticks.major) xtick(v, major);
+    for (double v : p.xticks.minor) xtick(v, minor);
+    for (double v : p.yticks.major) ytick(v, major);
+    for (double v : p.yticks.minor) ytick(v, minor);
+  }
+
+  void frame(const Rect& b) {
+    shapes();
+    c_.rect_outline({b.x, b.y}, {b.right(), b.bottom()}, u(2.2), kFrame);
+  }
+
+  void map(const Map& m, const PanelLayout& p) {
+    const auto& edges = p.colorbar.edges;
+    const render::Colormap& cmap = render::colormap(m.diverging ? "rdbu" : m.colormap);
+    auto band_color = [&](double v) -> Color {
+      auto it = std::upper_bound(edges.begin(), edges.end(), v);
+      std::size_t band = std::clamp<std::size_t>(it - edges.begin(), 1, edges.size() - 1) - 1;
+      double t = (band + 0.5) / (edges.size() - 1);
+      render::Rgb c = cmap(t);
+      return {c.r, c.g, c.b, 1};
+    };
+    // Filled contour bands: the field interpolated bilinearly between box
+    // centres at every pixel and coloured by the band it falls in.
+    const Rect& b = p.plot;
+    int w = std::max(1, static_cast<int>(std::lround(b.w))), h = std::max(1, static_cast<int>(std::lround(b.h)));
+    Image img(w, h, {0, 0, 0, 0});
+    auto value = [&](int ix, int iy) {
+      return m.values[static_cast<std::size_t>(std::clamp(iy, 0, m.ny - 1)) * m.nx + std::clamp(ix, 0, m.nx - 1)];
+    };
+    for (int py = 0; py < h; ++py) {
+      double y = p.y.from_px(b.y + py + 0.5);
+      double fy = (y - m.y0) / (m.y1 - m.y0) * m.ny - 0.5;
+      int iy = static_cast<int>(std::floor(fy));
+      double ty = fy - iy;
+      for (int px = 0; px < w; ++px) {
+        double x = p.x.from_px(b.x + px + 0.5);
+        double fx = (x - m.x0) / (m.x1 - m.x0) * m.nx - 0.5;
+        int ix = static_cast<int>(std::floor(fx));
+        double tx = fx - ix;
+        double sum = 0, wsum = 0;
+        const double wts[4] = {(1 - tx) * (1 - ty), tx * (1 - ty), (1 - tx) * ty, tx * ty};
+        const double vals[4] = {value(ix, iy), value(ix + 1, iy), value(ix, iy + 1), value(ix + 1, iy + 1)};
+        for (int k = 0; k < 4; ++k)
+          if (std::isfinite(vals[k])) sum += wts[k] * vals[k], wsum += wts[k];
+        // The box under the pixel decides whether there is data at all.
+        double own = value(static_cast<int>(std::floor(fx + 0.5)), static_cast<int>(std::floor(fy + 0.5)));
+        Rgba8& out = img.at(px, py);
+        if (!std::isfinite(own) || wsum <= 0) {
+          out = {200, 200, 200, 255};
+          continue;
+        }
+        Color c = band_color(sum / wsum);
+        out = {static_cast<std::uint8_t>(std::lround(c.r * 255)), static_cast<std::uint8_t>(std::lround(c.g * 255)),
+               static_cast<std::uint8_t>(std::lround(c.b * 255)), 255};
+      }
+    }
+    use_texture(&img);
+    c_.image(img, {b.x, b.y}, {b.x + w, b.y + h});
+    shapes();
+    for (const auto& o : m.outlines) {
+      std::vector<Vec2> r = {{p.x.to_px(o.x0), p.y.to_px(o.y0)}, {p.x.to_px(o.x1), p.y.to_px(o.y0)},
+                             {p.x.to_px(o.x1), p.y.to_px(o.y1)}, {p.x.to_px(o.x0), p.y.to_px(o.y1)},
+                             {p.x.to_px(o.x0), p.y.to_px(o.y0)}};
+      Rect inside{b.x - 1, b.y - 1, b.w + 2, b.h + 2};
+      path(r, u(5), {1, 1, 1, 1}, Line::Solid, inside);
+      path(r, u(3), kBlack, Line::Dashed, inside);
+    }
+  }
+
+  void colorbar(const Map& m, const ColorbarLayout& cb) {
+    shapes();
+    const render::Colormap& cmap = render::colormap(m.diverging ? "rdbu" : m.colormap);
+    std::size_t bands = cb.edges.size() - 1;
+    for (std::size_t k = 0; k < bands; ++k) {
+      render::Rgb c = cmap((k + 0.5) / bands);
+      double y0 = cb.axis.to_px(cb.edges[k]), y1 = cb.axis.to_px(cb.edges[k + 1]);
+      c_.rect({cb.bar.x, y1}, {cb.bar.right(), y0}, {c.r, c.g, c.b, 1});
+    }
+    c_.rect_outline({cb.bar.x, cb.bar.y}, {cb.bar.right(), cb.bar.bottom()}, u(2), kFrame);
+    for (double v : cb.ticks.major) {
+      double y = cb.axis.to_px(v);
+      c_.line({cb.bar.right() - u(8), y}, {cb.bar.right(), y}, u(2), kFrame);
+    }
+  }
+
+  void legend(const Axes& ax, const PanelLayout& p) {
+    shapes();
+    const Rect& r = p.legend;
+    c_.rect({r.x, r.y}, {r.right(), r.bottom()}, {1, 1, 1, 0.88f});
+    c_.rect_outline({r.x, r.y}, {r.right(), r.bottom()}, u(1.5), {0.6f, 0.6f, 0.6f, 1});
+    for (const auto& e : p.legend_entries) {
+      const Series& s = ax.series[e.series];
+      double y = e.sample.y + e.sample.h / 2;
+      if (s.style.line != Line::None)
+        path({{e.sample.x, y}, {e.sample.right(), y}}, u(opt_.line_px), s.style.color, s.style.line,
+             {e.sample.x - 1, e.sample.y, e.sample.w + 2, e.sample.h});
+      if (s.style.marker != Marker::None)
+        marker({e.sample.x + e.sample.w / 2, y}, s.style.marker, u(opt_.marker_px), s.style.color, s.style.filled);
+      text(e.label);
+    }
+  }
+
+ private:
+  Canvas& c_;
+  const FontMeasure& m_;
+  RenderOptions opt_;
+  double unit_ = 1;
+  const void* texture_ = nullptr;
+};
+
+}  // namespace
+
+Image render_figure(const Figure& fig, const RenderOptions& options) {
+  FontMeasure measure;
+  FigureLayout lay = layout_figure(fig, options, measure);
+  GlContext gl(lay.width, lay.height, {.samples = 4});
+  Canvas canvas(gl);
+  canvas.clear({1, 1, 1, 1});
+  Painter paint(canvas, measure, options);
+  for (std::size_t i = 0; i < fig.panels.size(); ++i) {
+    const Axes& ax = fig.panels[i];
+    const PanelLayout& p = lay.panels[i];
+    if (ax.map) {
+      paint.map(*ax.map, p);
+      paint.colorbar(*ax.map, p.colorbar);
+    }
+    for (const auto& s : ax.series) paint.series(s, p);
+    paint.ticks(p, !ax.map);
+    paint.frame(p.plot);
+    if (p.has_legend) paint.legend(ax, p);
+    for (const auto& t : p.texts) paint.text(t);
+  }
+  return canvas.read();
+}
+
+}  // namespace hopperflow::render::plot

@@ -1,0 +1,32 @@
+#pragma once
+// Draws a laid-out Figure off-screen (OSMesa through render::Canvas) into an
+// Image: white background, frames, inward ticks, series (lines, markers,
+// error bars) clipped to the plot box, contour maps with colorbars, legends
+// and FreeType text.
+//
+//   render::Image img = plot::render_figure(fig, plot::RenderOptions{.width = 1200});
+//   render::write_png("figs/fig04.png", img);
+#include "render/image.h"
+#include "render/plot/figure.h"
+#include "render/plot/layout.h"
+
+namespace hopperflow::render::plot {
+
+// FreeType metrics of DejaVu Sans for the layout (fonts cached per size).
+class FontMeasure : public TextMeasure {
+ public:
+  FontMeasure();
+  ~FontMeasure() override;
+  TextExtent extent(std::string_view utf8, double px) const override;
+  render::Font& font(double px) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Lays out and renders `fig`. Throws hopperflow::Error if the figure has
+// nothing to plot or no GL context can be made.
+Image render_figure(const Figure& fig, const RenderOptions& options);
+
+}  // namespace hopperflow::render::plot
