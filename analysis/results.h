@@ -231,6 +231,7 @@ struct AnalysisOptions {
   std::optional<double> wall_margin;           // width excluded at each side wall [d]
   std::optional<double> discard;               // transient dropped before analysis [time]
   double max_lag = 10.0;          // largest autocorrelation lag [time]
+  bool max_lag_auto = true;       // lower max_lag to half a block when the run is short (false: fail instead)
   double beta = 0.55;             // fixed stretched-exponential exponent
   double top_fraction = 0.1;      // fraction of disks kept as frequent colliders
   int blocks = 10;                // contiguous time blocks (block averages, bootstrap)

@@ -114,8 +114,9 @@ RunAnalysis analyze_run(const io::RunReader& run, const AnalysisOptions& opt) {
                             file, times.front(), t_end, nframes, discard,
                             opt.discard ? "" : " (the scene's analysis.discard); pass a smaller --discard"));
   const std::int64_t used = nframes - f0;
-  const int max_lag = std::max(1, static_cast<int>(std::lround(opt.max_lag / out.tau)));
   if (opt.blocks < 2) throw Error(fmt::format("{}: --blocks must be at least 2 (got {})", file, opt.blocks));
+  int max_lag = std::max(1, static_cast<int>(std::lround(opt.max_lag / out.tau)));
+  if (opt.max_lag_auto) max_lag = std::max<std::int64_t>(1, std::min<std::int64_t>(max_lag, used / opt.blocks / 2));
   const std::int64_t need = static_cast<std::int64_t>(opt.blocks) * 2 * max_lag;
   if (used < need)
     throw Error(fmt::format("{}: {} frames ({:g} time units) remain after discarding {:g}, but a max lag of {:g} "

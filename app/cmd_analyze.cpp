@@ -1,9 +1,100 @@
-// Placeholder until the owner of `hopper analyze` lands it.
+// `hopper analyze RUN.h5... -o DIR`: per-run and sweep analysis (paper §III)
+// written as tidy CSV tables and summary.json (README section "analysis").
+#include <fmt/core.h>
+
+#include <chrono>
+#include <cstdio>
+#include <memory>
+
+#include "analysis/results.h"
+#include "analysis/tables.h"
 #include "app/commands.h"
 #include "core/error.h"
+#include "io/run_reader.h"
 
 namespace hopperflow::app {
-void add_analyze_command(CLI::App& app) {
-  app.add_subcommand("analyze", "(not yet available)")->callback([] { throw Error("'hopper analyze' is not implemented yet"); });
+namespace {
+
+struct AnalyzeArgs {
+  std::vector<std::string> files;
+  std::string output;
+  bool keep_going = false;
+  bool quiet = false;
+  std::vector<double> region_y;
+  std::optional<double> wall_margin, discard;
+  analysis::AnalysisOptions options;
+};
+
+void run_analyze(AnalyzeArgs& a) {
+  auto& o = a.options;
+  if (!a.region_y.empty()) {
+    o.region_y0 = a.region_y[0];
+    o.region_y1 = a.region_y[1];
+  }
+  o.wall_margin = a.wall_margin;
+  o.discard = a.discard;
+  if (!(o.top_fraction > 0 && o.top_fraction <= 1))
+    throw Error(fmt::format("--top-fraction must be in (0, 1], got {:g}", o.top_fraction));
+  if (!(o.beta > 0)) throw Error(fmt::format("--beta must be > 0, got {:g}", o.beta));
+  if (!(o.max_lag > 0)) throw Error(fmt::format("--max-lag must be > 0, got {:g}", o.max_lag));
+
+  std::vector<analysis::RunAnalysis> runs;
+  std::vector<std::pair<std::string, std::string>> failed;
+  for (const auto& file : a.files) {
+    const auto start = std::chrono::steady_clock::now();
+    try {
+      io::RunReader run(file);
+      runs.push_back(analysis::analyze_run(run, o));
+    } catch (const Error& e) {
+      std::string why = e.what();
+      if (why.find(file) == std::string::npos) why = file + ": " + why;
+      if (!a.keep_going)
+        throw Error(fmt::format("{}\n(no tables written; --keep-going analyses the other files)", why));
+      fmt::print(stderr, "hopper analyze: skipping {}\n", why);
+      failed.emplace_back(file, why);
+      continue;
+    }
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (!a.quiet) fmt::print("analysed {} ({} frames) in {:.2f} s\n", file, runs.back().frames, secs);
+  }
+  if (runs.empty()) throw Error(fmt::format("none of the {} run files could be analysed", a.files.size()));
+  const auto sweep = analysis::analyze_sweep(std::move(runs));
+  analysis::write_tables(sweep, o, a.output, failed);
+  if (!a.quiet) fmt::print("{}", analysis::text_summary(sweep));
+  fmt::print("tables and summary.json written to {}\n", a.output);
+  if (!failed.empty()) {
+    fmt::print(stderr, "hopper analyze: {} of {} files failed:\n", failed.size(), a.files.size());
+    for (const auto& [file, why] : failed) fmt::print(stderr, "  {}\n", why);
+    throw ExitCode{1};
+  }
 }
+
+}  // namespace
+
+void add_analyze_command(CLI::App& app) {
+  auto args = std::make_shared<AnalyzeArgs>();
+  auto* cmd = app.add_subcommand("analyze", "Fields, correlations, fitted length/time scales and chains of run files");
+  cmd->add_option("runs", args->files, "Run files (H5MD, from `hopper run`)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("-o,--output", args->output, "Output directory for the CSV tables and summary.json")->required();
+  cmd->add_flag("--keep-going", args->keep_going, "Analyse the other files when one fails (exit status 1 still)");
+  cmd->add_flag("-q,--quiet", args->quiet, "Print only where the tables went");
+  cmd->add_option("--region-y", args->region_y, "Analysis region y0,y1 [d] (default: the run's analysis.region_y)")
+      ->delimiter(',')
+      ->expected(2);
+  cmd->add_option("--wall-margin", args->wall_margin, "Width excluded at each side wall [d] (default: the run's)");
+  cmd->add_option("--discard", args->discard, "Transient dropped before analysis [time] (default: the run's)");
+  auto& o = args->options;
+  cmd->add_option("--max-lag", o.max_lag,
+                  "Largest autocorrelation lag [time] (default 10, lowered to half a block for short runs)")
+      ->each([&o](const std::string&) { o.max_lag_auto = false; });
+  cmd->add_option("--beta", o.beta, "Fixed stretched-exponential exponent")->capture_default_str();
+  cmd->add_option("--top-fraction", o.top_fraction, "Fraction of disks kept as frequent colliders")
+      ->capture_default_str();
+  cmd->add_option("--blocks", o.blocks, "Contiguous time blocks for error bars and bootstrap")->capture_default_str();
+  cmd->add_option("--bootstrap", o.bootstrap, "Bootstrap resamples of the blocks")->capture_default_str();
+  cmd->add_option("--chain-windows", o.chain_windows, "At most this many windows (after discard) for chains")
+      ->capture_default_str();
+  cmd->callback([args] { run_analyze(*args); });
+}
+
 }  // namespace hopperflow::app

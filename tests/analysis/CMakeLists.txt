@@ -2,3 +2,9 @@
 add_executable(test_analysis test_correlation.cpp test_fit.cpp test_chains.cpp test_sweep.cpp)
 target_link_libraries(test_analysis PRIVATE hopperflow::analysis GTest::gtest_main)
 gtest_discover_tests(test_analysis)
+
+# analyze_run and `hopper analyze` on synthetic run files written by io::RunWriter.
+add_executable(test_analysis_run test_run_analysis.cpp ${PROJECT_SOURCE_DIR}/app/cmd_analyze.cpp)
+target_link_libraries(test_analysis_run PRIVATE hopperflow::analysis hopperflow::io hopperflow::scene
+  CLI11::CLI11 GTest::gtest_main)
+gtest_discover_tests(test_analysis_run)
