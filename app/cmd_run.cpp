@@ -1,9 +1,168 @@
-// Placeholder until the owner of `hopper run` lands it.
+// `hopper run SCENE -o OUT.h5 [--set key=value ...] [--quiet]`: simulate a
+// scene and write its run file. SIGINT/SIGTERM stop at the last complete
+// window and leave OUT.h5.part, readable and marked incomplete (exit 130).
+#include <fmt/core.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+
 #include "app/commands.h"
 #include "core/error.h"
+#include "engine/simulation.h"
+#include "io/run_writer.h"
+#include "scene/scene_parser.h"
 
 namespace hopperflow::app {
-void add_run_command(CLI::App& app) {
-  app.add_subcommand("run", "(not yet available)")->callback([] { throw Error("'hopper run' is not implemented yet"); });
+namespace {
+
+std::atomic<bool> g_stop{false};
+std::atomic<int> g_signal{0};
+
+extern "C" void on_stop_signal(int sig) {
+  g_signal.store(sig);
+  g_stop.store(true);
 }
+
+// Installs the stop-flag handler for SIGINT and SIGTERM while alive and
+// restores the previous handlers after. SA_RESETHAND: a second Ctrl-C kills.
+class StopSignals {
+ public:
+  StopSignals() {
+    g_stop = false;
+    g_signal = 0;
+    struct sigaction sa {};
+    sa.sa_handler = on_stop_signal;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = SA_RESETHAND;
+    sigaction(SIGINT, &sa, &old_int_);
+    sigaction(SIGTERM, &sa, &old_term_);
+  }
+  ~StopSignals() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+
+ private:
+  struct sigaction old_int_ {}, old_term_ {};
+};
+
+std::string duration_text(double seconds) {
+  if (!(seconds >= 0) || seconds > 1e8) return "?";
+  auto s = static_cast<long>(seconds + 0.5);
+  if (s >= 3600) return fmt::format("{}h{:02}m", s / 3600, s / 60 % 60);
+  if (s >= 60) return fmt::format("{}m{:02}s", s / 60, s % 60);
+  return fmt::format("{}s", s);
+}
+
+// One progress line on stderr: '\r'-updated on a terminal, plain lines otherwise.
+class ProgressLine {
+ public:
+  explicit ProgressLine(bool quiet) : quiet_(quiet), tty_(isatty(STDERR_FILENO) == 1) {}
+  void show(const engine::Progress& p) {
+    if (quiet_) return;
+    double eta = p.sim_time > 0 ? (p.duration - p.sim_time) * p.wall_seconds / p.sim_time : -1;
+    std::string line = fmt::format("t = {:.1f} / {:g} ({:.0f}%)  {:.2f} M events/s  {:.3g} collisions  ETA {}",
+                                   p.sim_time, p.duration, 100 * p.sim_time / p.duration,
+                                   p.events_per_second / 1e6, static_cast<double>(p.collisions), duration_text(eta));
+    if (tty_) fmt::print(stderr, "\r{:<90}", line), shown_ = true;
+    else fmt::print(stderr, "{}\n", line);
+    std::fflush(stderr);
+  }
+  void end() {
+    if (shown_) fmt::print(stderr, "\n");
+    shown_ = false;
+  }
+
+ private:
+  bool quiet_, tty_, shown_ = false;
+};
+
+io::RunStatus status_of(const engine::RunStats& st) {
+  io::RunStatus s;
+  s.frames = st.frames;
+  s.sim_time = st.sim_time;
+  s.events = st.events;
+  s.collisions = st.collisions;
+  s.wall_seconds = st.wall_seconds;
+  s.stop_reason = st.stop_reason;
+  return s;
+}
+
+struct RunOptions {
+  std::string scene_path, output;
+  std::vector<std::string> sets;
+  bool quiet = false;
+};
+
+void run_command(const RunOptions& opt) {
+  SceneDesc scene = scene::parse_scene_file(opt.scene_path, opt.sets);
+  std::filesystem::path out(opt.output);
+  engine::Simulation sim(scene);
+  io::RunWriter writer(out, scene, sim.radius(), sim.species());  // fails here, before simulating, if unwritable
+
+  Diagnostics last;
+  ProgressLine progress(opt.quiet);
+  engine::RunStats stats;
+  {
+    StopSignals signals;
+    try {
+      stats = sim.run([&](const Frame& f) { writer.append(f), last = f.diag; }, &g_stop,
+                      [&](const engine::Progress& p) { progress.show(p); });
+    } catch (const Error& e) {
+      progress.end();
+      io::RunStatus st;
+      st.stop_reason = e.what();
+      writer.close_incomplete(st);
+      throw Error(fmt::format("{}\nhopper run: the frames before the failure are in {}", e.what(),
+                              writer.temp_path().string()));
+    }
+  }
+  progress.end();
+  io::RunStatus status = status_of(stats);
+  bool complete = !stats.interrupted && stats.sim_time >= scene.duration - 0.5 * scene.tau;
+  if (!complete) {
+    if (status.stop_reason.empty()) status.stop_reason = g_signal ? "signal" : "stopped early";
+    writer.close_incomplete(status);
+    fmt::print(stderr, "hopper run: stopped at t = {:.2f} of {:g} ({}); {} finished frames (t < {:g}) are in {} (marked incomplete)\n",
+               stats.sim_time, scene.duration, status.stop_reason, stats.frames, stats.frames * scene.tau,
+               writer.temp_path().string());
+    if (g_signal) throw ExitCode{130};
+    throw Error(fmt::format("run of {} did not complete: {}", opt.scene_path, status.stop_reason));
+  }
+  writer.finish(status);
+
+  if (opt.quiet) return;
+  std::error_code ec;
+  auto bytes = std::filesystem::file_size(out, ec);
+  double rate = stats.wall_seconds > 0 ? static_cast<double>(stats.events) / stats.wall_seconds : 0;
+  fmt::print(
+      "hopper run: scene '{}' ({} disks, W = {:g}, H = {:g}, opening {:g}, seed {}): simulated {:g} time units in "
+      "{} frames with {} collisions and {} events in {:.1f} s ({:.2f} M events/s); {} exits, {} reflections, "
+      "{} re-insertions; wrote {} ({:.1f} MB).\n",
+      scene.name, scene.n, scene.width, scene.height, scene.opening, scene.seed, stats.sim_time, stats.frames,
+      stats.collisions, stats.events, stats.wall_seconds, rate / 1e6, last.exits, last.reflections, last.reinsertions,
+      out.string(), static_cast<double>(bytes) / 1e6);
+}
+
+}  // namespace
+
+void add_run_command(CLI::App& app) {
+  auto opt = std::make_shared<RunOptions>();
+  auto* cmd = app.add_subcommand("run", "Simulate a scene and write its H5MD run file");
+  cmd->add_option("scene", opt->scene_path, "Scene file (TOML), e.g. scenes/paper.toml")->required();
+  cmd->add_option("-o,--output", opt->output, "Run file to write (written as OUT.part, renamed when complete)")
+      ->required();
+  cmd->add_option("--set", opt->sets, "Override a scene key: --set hopper.opening=4.5 (value parsed as TOML)")
+      ->take_all()
+      ->allow_extra_args(false);
+  cmd->add_flag("-q,--quiet", opt->quiet, "No progress line and no summary");
+  cmd->callback([opt] { run_command(*opt); });
+}
+
 }  // namespace hopperflow::app

@@ -353,7 +353,9 @@ class RunWriterImpl {
 
   void close_with(RunStatus status, bool complete) {
     flush_columns();
-    if (status.sim_time == 0 && frames_ > 0) status.sim_time = last_.sim_time;
+    // An incomplete file holds frames up to the end of the last appended window,
+    // whatever time the engine reached after it.
+    if (!complete || (status.sim_time == 0 && frames_ > 0)) status.sim_time = last_.sim_time;
     if (status.events == 0) status.events = last_.events;
     if (status.collisions == 0) status.collisions = last_.collisions;
     write_status(complete, status);

@@ -1,0 +1,186 @@
+// End-to-end tests of `hopper run` / `hopper info` through the built binary.
+#include <fmt/core.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "io/run_reader.h"
+
+extern char** environ;
+namespace fs = std::filesystem;
+using namespace hopperflow;
+
+namespace {
+
+struct Result {
+  int status = -1;
+  std::string output;  // stdout + stderr
+};
+
+Result sh(const std::string& args) {
+  std::string cmd = std::string(HOPPER_EXE) + " " + args + " 2>&1";
+  Result r;
+  FILE* p = popen(cmd.c_str(), "r");
+  char buf[4096];
+  while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) r.output.append(buf, n);
+  int st = pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+// A small hopper: 80 disks in 8 x 16 (area fraction 0.6), opening 3.
+std::string tiny_scene(double duration) {
+  return fmt::format(R"(version = 1
+name = "tiny"
+[particles]
+n = 80
+[box]
+width = 8
+height = 16
+[hopper]
+opening = 3
+[run]
+duration = {}
+tau = 0.05
+seed = 5
+[analysis]
+discard = 1
+region_y = [3, 12]
+wall_margin = 1
+)",
+                     duration);
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           fmt::format("hopper-cli-{}-{}", getpid(), ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path write_scene(const std::string& name, const std::string& text) {
+    fs::path p = dir_ / name;
+    std::ofstream(p) << text;
+    return p;
+  }
+  fs::path dir_;
+};
+
+TEST_F(Cli, RunThenInfoAgree) {
+  fs::path scene = write_scene("tiny.toml", tiny_scene(5.0));
+  fs::path out = dir_ / "runs" / "tiny.h5";  // the directory is created
+  Result run = sh(fmt::format("run {} -o {}", scene.string(), out.string()));
+  ASSERT_EQ(run.status, 0) << run.output;
+  EXPECT_NE(run.output.find("hopper run: scene 'tiny'"), std::string::npos) << run.output;
+  EXPECT_TRUE(fs::exists(out));
+  EXPECT_FALSE(fs::exists(out.string() + ".part"));
+
+  Result info = sh(fmt::format("info {} --json", out.string()));
+  ASSERT_EQ(info.status, 0) << info.output;
+  auto j = nlohmann::json::parse(info.output);
+  EXPECT_TRUE(j["complete"].get<bool>());
+  EXPECT_EQ(j["particles"].get<int>(), 80);
+  EXPECT_EQ(j["frames"].get<int>(), 100);  // duration / tau
+  EXPECT_NEAR(j["time"].get<double>(), 5.0, 1e-9);
+  EXPECT_GT(j["collisions"].get<double>(), 0);
+  EXPECT_GE(j["events"].get<double>(), j["collisions"].get<double>());
+  EXPECT_EQ(j["exits"].get<std::uint64_t>(), j["reinsertions"].get<std::uint64_t>());
+  EXPECT_GT(j["events_per_second"].get<double>(), 0);
+  EXPECT_LT(j["mean_vy"].get<double>(), 0);  // it flows down
+  EXPECT_EQ(j["mean_vy_over"].get<std::string>(), "frames after discard");
+
+  Result text = sh(fmt::format("info {}", out.string()));
+  ASSERT_EQ(text.status, 0) << text.output;
+  EXPECT_NE(text.output.find("complete run of scene 'tiny'"), std::string::npos) << text.output;
+}
+
+TEST_F(Cli, OverridesAreStoredAndSameSeedGivesSameData) {
+  fs::path scene = write_scene("tiny.toml", tiny_scene(2.0));
+  fs::path a = dir_ / "a.h5", b = dir_ / "b.h5";
+  for (const fs::path& p : {a, b}) {
+    Result r = sh(fmt::format("run {} -o {} --quiet --set hopper.opening=2.5 --set run.seed=9", scene.string(), p.string()));
+    ASSERT_EQ(r.status, 0) << r.output;
+  }
+  io::RunReader ra(a), rb(b);
+  EXPECT_DOUBLE_EQ(ra.scene().opening, 2.5);
+  EXPECT_EQ(ra.scene().seed, 9u);
+  ASSERT_EQ(ra.frame_count(), rb.frame_count());
+  EXPECT_EQ(ra.read_field("vy", 0, ra.frame_count()), rb.read_field("vy", 0, rb.frame_count()));
+  EXPECT_EQ(ra.read_field("sxy", 0, ra.frame_count()), rb.read_field("sxy", 0, rb.frame_count()));
+  EXPECT_EQ(ra.read_series("events"), rb.read_series("events"));
+  std::int64_t last = ra.trajectory_frames().back();
+  auto pa = ra.read_positions(last), pb = rb.read_positions(last);
+  ASSERT_EQ(pa.size(), pb.size());
+  for (std::size_t i = 0; i < pa.size(); ++i) ASSERT_TRUE(pa[i] == pb[i]) << "disk " << i;
+  EXPECT_EQ(ra.read_collisions(last), rb.read_collisions(last));
+}
+
+TEST_F(Cli, SigintLeavesReadableIncompletePartAndKeepsOldFile) {
+  fs::path scene = write_scene("long.toml", tiny_scene(100000.0));
+  fs::path out = dir_ / "run.h5";
+  std::ofstream(out) << "an earlier result";
+  std::string exe = HOPPER_EXE, s = scene.string(), o = out.string();
+  std::vector<char*> argv{exe.data(), const_cast<char*>("run"), s.data(), const_cast<char*>("-o"), o.data(),
+                          const_cast<char*>("--quiet"), nullptr};
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, exe.c_str(), nullptr, nullptr, argv.data(), environ), 0);
+  fs::path part = out.string() + ".part";
+  for (int i = 0; i < 200 && !fs::exists(part); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ASSERT_TRUE(fs::exists(part));
+  std::this_thread::sleep_for(std::chrono::seconds(2));  // let it finish some frames
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+
+  std::ifstream in(out);
+  std::string old((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_EQ(old, "an earlier result");
+  io::RunReader r(part);
+  EXPECT_FALSE(r.status().complete);
+  EXPECT_GT(r.frame_count(), 0);
+  EXPECT_EQ(r.status().frames, r.frame_count());
+  EXPECT_NEAR(r.status().sim_time, r.frame_count() * 0.05, 1e-9);
+  Result info = sh(fmt::format("info {} --json", part.string()));
+  ASSERT_EQ(info.status, 0) << info.output;
+  EXPECT_FALSE(nlohmann::json::parse(info.output)["complete"].get<bool>());
+}
+
+TEST_F(Cli, UnwritableOutputFailsBeforeSimulating) {
+  fs::path scene = write_scene("long.toml", tiny_scene(100000.0));
+  auto t0 = std::chrono::steady_clock::now();
+  Result r = sh(fmt::format("run {} -o /proc/hopper-nope/run.h5", scene.string()));
+  double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("/proc/hopper-nope"), std::string::npos) << r.output;
+  EXPECT_LT(seconds, 20.0);
+}
+
+TEST_F(Cli, SceneAndFileErrorsAreClear) {
+  fs::path scene = write_scene("bad.toml", "version = 1\n[hopper]\nopenng = 3\n");
+  Result r = sh(fmt::format("run {} -o {}", scene.string(), (dir_ / "x.h5").string()));
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find(scene.string() + ":3: unknown key 'hopper.openng' (did you mean 'hopper.opening'?)"),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / "x.h5.part"));
+
+  fs::path text = write_scene("notes.h5", "hello");
+  r = sh(fmt::format("info {}", text.string()));
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("not a hopperflow run file"), std::string::npos) << r.output;
+}
+
+}  // namespace
