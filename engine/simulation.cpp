@@ -73,6 +73,7 @@ class SimulationImpl {
   double max_overlap() const;
   Diagnostics diagnostics() const;
   std::size_t bytes() const;
+  void set_state(const std::vector<Vec2>& position, const std::vector<Vec2>& velocity);
 
   SceneDesc scene_;
   std::vector<double> radius_;
@@ -779,6 +780,26 @@ double SimulationImpl::max_overlap() const {
   return worst;
 }
 
+void SimulationImpl::set_state(const std::vector<Vec2>& position, const std::vector<Vec2>& velocity) {
+  if (position.size() != disks_.size() || velocity.size() != disks_.size())
+    throw Error(fmt::format("set_state: {} positions and {} velocities for {} disks", position.size(),
+                            velocity.size(), disks_.size()));
+  for (std::uint32_t i = 0; i < disks_.size(); ++i) {
+    Disk& d = disks_[i];
+    if (d.cell >= 0) grid_.remove(i, d.cell);
+    d.x = wrap_x(position[i].x);
+    d.y = wrap_y(position[i].y);
+    d.vx = velocity[i].x;
+    d.vy = velocity[i].y;
+    d.t = now_;
+    ++d.counter;
+    d.cell = grid_.cell_of(d.x, d.y);
+    grid_.insert(i, d.cell);
+  }
+  for (std::uint32_t i = 0; i < disks_.size(); ++i) predict(i);
+  if (now_ == window_start_) start_window();  // the snapshot of this window shows the new state
+}
+
 Diagnostics SimulationImpl::diagnostics() const {
   Diagnostics dg;
   for (const Disk& d : disks_) {
@@ -825,6 +846,9 @@ const std::vector<double>& Simulation::radius() const { return impl_->radius_; }
 const std::vector<int>& Simulation::species() const { return impl_->species_; }
 const SceneDesc& Simulation::scene() const { return impl_->scene_; }
 double Simulation::time() const { return impl_->now_; }
+void Simulation::set_state(const std::vector<Vec2>& position, const std::vector<Vec2>& velocity) {
+  impl_->set_state(position, velocity);
+}
 Diagnostics Simulation::diagnostics() const { return impl_->diagnostics(); }
 double Simulation::max_overlap() const { return impl_->max_overlap(); }
 std::size_t Simulation::bytes_allocated() const { return impl_->bytes(); }

@@ -69,6 +69,9 @@ class Simulation {
   // warm-ups and benchmarks:  sim.run_until(50.0, [](const Frame&) {});
   RunStats run_until(double t_end, const FrameSink& on_frame, const std::atomic<bool>* stop = nullptr,
                      const ProgressSink& progress = {});
+  // Replaces positions and velocities at the current time (tests, prepared
+  // states); throws Error on a size mismatch. Re-predicts every event.
+  void set_state(const std::vector<Vec2>& position, const std::vector<Vec2>& velocity);
   // An independent copy of the whole state (same future trajectory).
   Simulation clone() const;
   double time() const;          // current simulated time

@@ -1,0 +1,305 @@
+// Unit tests of the event-time predictors, the event queue and the collision rules.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <vector>
+
+#include "engine/collision_rules.h"
+#include "engine/event_queue.h"
+#include "engine/predictors.h"
+#include "engine/rng.h"
+
+using namespace hopperflow;
+using namespace hopperflow::engine;
+
+// ---------- disk–disk
+
+TEST(DiskDiskTime, HeadOn) { EXPECT_DOUBLE_EQ(disk_disk_time({3, 0}, {-2, 0}, 1.0), 1.0); }
+
+TEST(DiskDiskTime, Grazing) {
+  // Impact parameter just below sigma hits at the analytic time; just above misses.
+  const double b = 1.0 - 1e-6;
+  EXPECT_NEAR(disk_disk_time({5, b}, {-1, 0}, 1.0), 5.0 - std::sqrt(1.0 - b * b), 1e-12);
+  EXPECT_EQ(disk_disk_time({5, 1.0 + 1e-9}, {-1, 0}, 1.0), kNever);
+}
+
+TEST(DiskDiskTime, Receding) {
+  EXPECT_EQ(disk_disk_time({2, 0}, {1, 0}, 1.0), kNever);
+  EXPECT_EQ(disk_disk_time({2, 0}, {0, 1}, 1.0), kNever);  // sliding past
+  EXPECT_EQ(disk_disk_time({1, 0}, {1e-12, 0}, 1.0), kNever);  // touching, separating
+  EXPECT_EQ(disk_disk_time({0.999, 0}, {1, 0}, 1.0), kNever);  // overlapping but separating
+}
+
+TEST(DiskDiskTime, Touching) {
+  EXPECT_EQ(disk_disk_time({1, 0}, {-1, 0}, 1.0), 0.0);
+  EXPECT_EQ(disk_disk_time({1.0 - 1e-13, 0}, {-1, 0.3}, 1.0), 0.0);  // round-off overlap, approaching
+}
+
+TEST(DiskDiskTime, RandomAgainstBruteForce) {
+  Rng rng(3);
+  for (int k = 0; k < 2000; ++k) {
+    const Vec2 dr{rng.uniform(-3, 3), rng.uniform(-3, 3)};
+    const Vec2 dv{rng.uniform(-2, 2), rng.uniform(-2, 2)};
+    const double sigma = rng.uniform(0.5, 1.5);
+    if (norm(dr) <= sigma) continue;
+    const double t = disk_disk_time(dr, dv, sigma);
+    if (t < kNever) {
+      EXPECT_NEAR(norm(dr + t * dv), sigma, 1e-9);
+      EXPECT_LT(dot(dr + t * dv, dv), 0.0);  // approaching at contact
+    }
+    // No contact before t (and none at all if never), sampled.
+    const double tmax = std::min(t, 10.0);
+    for (int s = 0; s < 200; ++s) EXPECT_GE(norm(dr + (tmax * s / 200) * dv), sigma - 1e-9);
+  }
+}
+
+// ---------- quadratic crossings (walls, floor, lid, cell boundaries)
+
+TEST(FirstDownwardCrossing, FreeFall) {
+  EXPECT_NEAR(first_downward_crossing(1.0, 0.0, -1.0), std::sqrt(2.0), 1e-15);
+  EXPECT_NEAR(first_downward_crossing(1.0, 1.0, -1.0), 1.0 + std::sqrt(3.0), 1e-14);  // up, then down
+  EXPECT_NEAR(first_downward_crossing(0.0, 1.0, -1.0), 2.0, 1e-15);  // bounce return
+}
+
+TEST(FirstDownwardCrossing, Linear) {
+  EXPECT_DOUBLE_EQ(first_downward_crossing(2.0, -4.0, 0.0), 0.5);
+  EXPECT_EQ(first_downward_crossing(2.0, 4.0, 0.0), kNever);
+  EXPECT_EQ(first_downward_crossing(2.0, 0.0, 0.0), kNever);
+}
+
+TEST(FirstDownwardCrossing, PushedAwayNeverArrives) {
+  EXPECT_EQ(first_downward_crossing(1.0, -1.0, 10.0), kNever);  // decelerated before reaching 0
+  EXPECT_NEAR(first_downward_crossing(1.0, -10.0, 10.0), (10.0 - std::sqrt(80.0)) / 10.0, 1e-15);
+}
+
+TEST(FirstDownwardCrossing, TouchingOrOverlapping) {
+  EXPECT_EQ(first_downward_crossing(0.0, -1.0, 0.0), 0.0);
+  EXPECT_EQ(first_downward_crossing(-1e-15, 0.0, -1.0), 0.0);
+  EXPECT_EQ(first_downward_crossing(-1e-15, 0.0, 1.0), kNever);
+  EXPECT_EQ(first_downward_crossing(-1e-15, 1.0, 0.0), kNever);
+  // Overlapping by round-off, receding slowly, gravity pulls it back before it is out: apex.
+  EXPECT_NEAR(first_downward_crossing(-1e-12, 1e-8, -1.0), 1e-8, 1e-20);
+}
+
+// ---------- corners (quartic)
+
+namespace {
+double gap(Vec2 d, Vec2 v, Vec2 g, double r, double t) {
+  const Vec2 p = d + t * v + (0.5 * t * t) * g;
+  return norm2(p) - r * r;
+}
+}  // namespace
+
+TEST(CornerTime, StraightLine) {
+  EXPECT_NEAR(corner_time({0.5, 3}, {0, -1}, {0, 0}, 1.0, 10.0), 3.0 - std::sqrt(0.75), 1e-12);
+}
+
+TEST(CornerTime, FreeFallOntoCorner) {
+  const double h = 3.0 - std::sqrt(0.75);
+  EXPECT_NEAR(corner_time({0.5, 3}, {0, 0}, {0, -1}, 1.0, 10.0), std::sqrt(2 * h), 1e-12);
+}
+
+TEST(CornerTime, NearTangent) {
+  // Falling past the corner at horizontal offset 1 - 1e-7 (hits, barely).
+  const double off = 1.0 - 1e-7;
+  const double yc = std::sqrt(1.0 - off * off);
+  EXPECT_NEAR(corner_time({off, 3}, {0, 0}, {0, -1}, 1.0, 10.0), std::sqrt(2 * (3 - yc)), 1e-9);
+  EXPECT_EQ(corner_time({1.0 + 1e-9, 3}, {0, 0}, {0, -1}, 1.0, 10.0), kNever);
+  // A parabola whose apex (t = 3, centre (0, 1 - 1e-10)) sits 1e-10 inside the
+  // contact circle: a fourth-order near-tangency, gap > 0 except for |t - 3| < 0.006.
+  const Vec2 dip{-3, -3.5 - 1e-10};
+  const double t = corner_time(dip, {1, 3}, {0, -1}, 1.0, 10.0);
+  ASSERT_LT(t, kNever);
+  EXPECT_NEAR(t, 3.0, 1e-2);
+  EXPECT_LE(gap(dip, {1, 3}, {0, -1}, 1.0, t), 1e-12);
+  // Same parabola 1e-10 outside the contact circle: misses.
+  EXPECT_EQ(corner_time({-3, -3.5 + 1e-10}, {1, 3}, {0, -1}, 1.0, 10.0), kNever);
+}
+
+TEST(CornerTime, Receding) {
+  EXPECT_EQ(corner_time({0.6, 0.8}, {0.6, 0.8}, {0, 0}, 1.0, 10.0), kNever);  // touching, leaving
+  EXPECT_EQ(corner_time({0.5, 0.9}, {0, 1}, {0, 0}, 1.0, 10.0), kNever);
+  // Leaving upwards, gravity brings it back: contact on the way down only.
+  const double y0 = std::sqrt(0.75) + 0.1;
+  EXPECT_NEAR(corner_time({0.5, y0}, {0, 1}, {0, -1}, 1.0, 10.0), 1.0 + std::sqrt(1.2), 1e-10);
+  // Just after a bounce (touching, moving out), falling back later.
+  EXPECT_NEAR(corner_time({0.6, 0.8}, {0.0, 1.0}, {0, -1}, 1.0, 10.0), 2.0, 1e-9);
+}
+
+TEST(CornerTime, TouchingApproaching) {
+  EXPECT_EQ(corner_time({0.6, 0.8}, {-0.6, -0.8}, {0, 0}, 1.0, 10.0), 0.0);
+}
+
+TEST(CornerTime, WindowLimit) {
+  EXPECT_EQ(corner_time({0.5, 3}, {0, -1}, {0, 0}, 1.0, 1.0), kNever);  // contact after the window
+}
+
+TEST(CornerTime, RandomAgainstDenseSampling) {
+  Rng rng(11);
+  int hits = 0;
+  for (int k = 0; k < 3000; ++k) {
+    const Vec2 d{rng.uniform(-3, 3), rng.uniform(-3, 3)};
+    const Vec2 v{rng.uniform(-2, 2), rng.uniform(-2, 2)};
+    const Vec2 g{rng.uniform(-1, 1), rng.uniform(-1, 1)};
+    const double r = rng.uniform(0.3, 1.0);
+    if (norm(d) <= r * 1.001) continue;
+    const double T = 4.0;
+    const double t = corner_time(d, v, g, r, T);
+    const double tmax = std::min(t, T);
+    // Nothing before t.
+    for (int s = 0; s < 4000; ++s) ASSERT_GT(gap(d, v, g, r, tmax * s / 4000.0), -1e-9) << k;
+    if (t < kNever) {
+      ++hits;
+      EXPECT_NEAR(gap(d, v, g, r, t), 0.0, 1e-9);
+      const Vec2 p = d + t * v + (0.5 * t * t) * g;
+      EXPECT_LE(dot(p, v + t * g), 1e-9);  // approaching at contact
+    }
+  }
+  EXPECT_GT(hits, 200);
+}
+
+// ---------- generic polynomial
+
+TEST(FirstContactPolynomial, Quadratic) {
+  const double c[3] = {1, 0, -1};
+  EXPECT_NEAR(first_contact_polynomial(c, 2, 10.0), 1.0, 1e-15);
+  const double up[3] = {1, 0, 1};
+  EXPECT_EQ(first_contact_polynomial(up, 2, 10.0), kNever);
+}
+
+// ---------- event queue
+
+TEST(EventQueue, MatchesSortingWithInvalidation) {
+  Rng rng(5);
+  const std::uint32_t n = 257;
+  EventQueue q(n);
+  std::vector<double> ref(n, kNever);
+  for (int step = 0; step < 20000; ++step) {
+    const std::uint32_t key = static_cast<std::uint32_t>(rng.below(n));
+    const double t = rng.uniform() < 0.1 ? kNever : rng.uniform(0, 100);  // 10%: invalidate
+    q.update(key, t);
+    ref[key] = t;
+    const auto it = std::min_element(ref.begin(), ref.end());
+    ASSERT_EQ(q.top_time(), *it);
+    if (*it < kNever) {
+      ASSERT_EQ(ref[q.top_key()], *it);
+    }
+  }
+  // Draining in order reproduces the sorted times.
+  std::vector<double> sorted = ref;
+  std::sort(sorted.begin(), sorted.end());
+  for (double expected : sorted) {
+    if (expected == kNever) break;
+    ASSERT_EQ(q.top_time(), expected);
+    ASSERT_EQ(ref[q.top_key()], expected);
+    q.update(q.top_key(), kNever);
+  }
+}
+
+TEST(EventQueue, PopOrderEqualsSortOrder) {
+  Rng rng(9);
+  const std::uint32_t n = 1000;
+  EventQueue q(n);
+  std::vector<std::pair<double, std::uint32_t>> ev;
+  for (std::uint32_t k = 0; k < n; ++k) {
+    const double t = rng.uniform(0, 1);
+    q.update(k, t);
+    ev.push_back({t, k});
+  }
+  std::sort(ev.begin(), ev.end());
+  for (const auto& [t, k] : ev) {
+    ASSERT_EQ(q.top_time(), t);
+    ASSERT_EQ(q.top_key(), k);
+    q.update(k, 2.0 + t);  // "pop": push far into the future
+  }
+}
+
+// ---------- collision rules
+
+TEST(CollisionRules, DiskDiskConservesMomentumAndScalesNormalPart) {
+  Rng rng(2);
+  const ContactLaw law{0.8, 1e-3, 1.0, 0.0};
+  for (int k = 0; k < 1000; ++k) {
+    const double mi = rng.uniform(0.5, 2), mj = rng.uniform(0.5, 2);
+    const double a = rng.uniform(0, 2 * M_PI);
+    const Vec2 n{std::cos(a), std::sin(a)};
+    Vec2 vi{rng.uniform(-1, 1), rng.uniform(-1, 1)}, vj{rng.uniform(-1, 1), rng.uniform(-1, 1)};
+    const double vn = dot(vj - vi, n);
+    if (vn >= 0) continue;
+    const Vec2 p0 = mi * vi + mj * vj;
+    const double vt = cross(n, vj - vi);
+    Vec2 ai = vi, aj = vj;
+    const PairImpulse imp = collide_disks(ai, aj, mi, mj, n, law);
+    const Vec2 p1 = mi * ai + mj * aj;
+    EXPECT_NEAR(p1.x, p0.x, 1e-14);
+    EXPECT_NEAR(p1.y, p0.y, 1e-14);
+    const double e = -vn < law.u_cut ? 1.0 : law.restitution;
+    EXPECT_NEAR(dot(aj - ai, n), -e * vn, 1e-14);
+    EXPECT_NEAR(cross(n, aj - ai), vt, 1e-14);  // tangential part untouched
+    EXPECT_NEAR(imp.impulse, mj * dot(aj - vj, n), 1e-14);
+  }
+}
+
+TEST(CollisionRules, UcutMakesSlowCollisionsElastic) {
+  const ContactLaw law{0.5, 1e-3, 1.0, 0.0};
+  Vec2 vi{0, 0}, vj{-5e-4, 0.3};
+  const PairImpulse p = collide_disks(vi, vj, 1.0, 1.0, {1, 0}, law);
+  EXPECT_TRUE(p.elastic);
+  EXPECT_NEAR(vj.x - vi.x, 5e-4, 1e-18);
+  EXPECT_EQ(vj.y, 0.3);
+  Vec2 wi{0, 0}, wj{-2e-3, 0};
+  collide_disks(wi, wj, 1.0, 1.0, {1, 0}, law);
+  EXPECT_NEAR(wj.x - wi.x, 1e-3, 1e-18);  // 0.5 * 2e-3
+}
+
+TEST(CollisionRules, RecedingPairUntouched) {
+  Vec2 vi{0, 0}, vj{1, 0};
+  const PairImpulse p = collide_disks(vi, vj, 1.0, 1.0, {1, 0}, {0.8, 1e-3, 1.0, 0.0});
+  EXPECT_EQ(p.impulse, 0.0);
+  EXPECT_EQ(vj.x, 1.0);
+}
+
+TEST(CollisionRules, WallNormalAndTangential) {
+  const ContactLaw law{0.8, 1e-3, 0.5, 0.0};
+  Vec2 v{1, -2};
+  collide_wall(v, {0, 1}, law);
+  EXPECT_DOUBLE_EQ(v.x, 0.5);  // tangential * mu_wall
+  EXPECT_DOUBLE_EQ(v.y, 1.6);  // normal * e_w
+  Vec2 slow{1, -5e-4};
+  collide_wall(slow, {0, 1}, law);
+  EXPECT_DOUBLE_EQ(slow.x, 0.5);   // tangential rule applies below u_cut too
+  EXPECT_DOUBLE_EQ(slow.y, 5e-4);  // normal part elastic below u_cut
+  Vec2 side{-3, 2};
+  collide_wall(side, {1, 0}, law);
+  EXPECT_DOUBLE_EQ(side.x, 2.4);
+  EXPECT_DOUBLE_EQ(side.y, 1.0);
+}
+
+TEST(CollisionRules, WallMinimumBounce) {
+  const ContactLaw law{0.8, 1e-3, 0.5, 1e-4};
+  Vec2 v{0, -1e-9};
+  collide_wall(v, {0, 1}, law);
+  EXPECT_DOUBLE_EQ(v.y, 1e-4);
+}
+
+TEST(Rng, UniformRangeAndMoments) {
+  Rng rng(1);
+  double s = 0, s2 = 0, z2 = 0, z4 = 0;
+  const int n = 200000;
+  for (int i = 0; i < n; ++i) {
+    const double u = rng.uniform();
+    ASSERT_GE(u, 0.0);
+    ASSERT_LT(u, 1.0);
+    s += u;
+    s2 += u * u;
+    const double z = rng.normal();
+    z2 += z * z;
+    z4 += z * z * z * z;
+  }
+  EXPECT_NEAR(s / n, 0.5, 0.005);
+  EXPECT_NEAR(s2 / n, 1.0 / 3.0, 0.005);
+  EXPECT_NEAR(z2 / n, 1.0, 0.01);
+  EXPECT_NEAR(z4 / n, 3.0, 0.06);
+}

@@ -1,0 +1,344 @@
+// Physics regression tests of engine::Simulation (default suite, seconds each).
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <vector>
+
+#include "core/error.h"
+#include "engine/simulation.h"
+#include "engine/standard_scenes.h"
+
+using namespace hopperflow;
+using namespace hopperflow::engine;
+
+namespace {
+
+// Largest overlap sigma - |r_ij| among the frame's disks, brute force (walls ignored).
+double frame_overlap(const Frame& f, const std::vector<double>& radius, const SceneDesc& s) {
+  double worst = -1e300;
+  for (std::size_t i = 0; i < f.position.size(); ++i)
+    for (std::size_t j = i + 1; j < f.position.size(); ++j) {
+      Vec2 d = f.position[j] - f.position[i];
+      if (s.periodic_x) d.x -= s.width * std::round(d.x / s.width);
+      if (s.periodic_y) d.y -= s.height * std::round(d.y / s.height);
+      worst = std::max(worst, radius[i] + radius[j] - norm(d));
+    }
+  return worst;
+}
+
+double kinetic(const Simulation& sim) { return sim.diagnostics().kinetic_energy; }
+
+}  // namespace
+
+TEST(Simulation, ElasticGasConservesEnergyAndMomentum) {
+  SceneDesc s = elastic_gas(500, 0.60, 1e9);
+  Simulation sim(s);
+  const double e0 = kinetic(sim);
+  double t = 0;
+  while (sim.diagnostics().collisions < 1'000'000) sim.run_until(t += 5.0, {});
+  const double e1 = kinetic(sim);
+  EXPECT_LT(std::abs(e1 - e0) / e0, 1e-11) << "e0 " << e0 << " e1 " << e1;
+  EXPECT_GT(sim.diagnostics().collisions, 1'000'000u);
+  EXPECT_LT(sim.max_overlap(), 1e-9);
+}
+
+TEST(Simulation, ElasticClosedBoxUnderGravityConservesTotalEnergy) {
+  SceneDesc s;
+  s.n = 300;
+  s.width = 20;
+  s.height = 40;
+  s.base = BaseKind::Closed;
+  s.restitution = 1.0;
+  s.wall_normal = 1.0;
+  s.wall_normal_given = true;
+  s.wall_tangential = 1.0;
+  s.u_cut = 0.0;
+  s.temperature = 2.0;
+  s.duration = 1e9;
+  s.pairs_every = 0;
+  Simulation sim(s);
+  const Diagnostics d0 = sim.diagnostics();
+  std::uint64_t events = 0;
+  double t = 0;
+  while (events < 1'000'000) events += sim.run_until(t += 2.0, {}).events;
+  const Diagnostics d1 = sim.diagnostics();
+  const double e0 = d0.kinetic_energy + d0.potential_energy, e1 = d1.kinetic_energy + d1.potential_energy;
+  EXPECT_LT(std::abs(e1 - e0) / e0, 1e-9) << e0 << " -> " << e1;
+  EXPECT_GT(d1.wall_collisions, 1000u);
+  EXPECT_LT(sim.max_overlap(), 1e-9);
+}
+
+TEST(Simulation, DenseHopperHasNoOverlapsAndConservesDisks) {
+  SceneDesc s = paper_hopper(1e9);
+  Simulation sim(s);
+  std::int64_t frames = 0;
+  double worst = -1.0;
+  const auto sink = [&](const Frame& f) {
+    ++frames;
+    ASSERT_EQ(f.position.size(), static_cast<std::size_t>(s.n));
+    if (frames % 20 == 0) worst = std::max(worst, frame_overlap(f, sim.radius(), s));
+    for (const Vec2& p : f.position) {
+      ASSERT_GE(p.x, 0.0);
+      ASSERT_LE(p.x, s.width);
+      ASSERT_GE(p.y, -1e-9);
+      ASSERT_LE(p.y, s.height);
+    }
+  };
+  std::uint64_t events = 0;
+  double t = 0;
+  while (events < 2'500'000) events += sim.run_until(t += 0.5, sink).events;
+  EXPECT_LT(worst, 1e-9);
+  EXPECT_LT(sim.max_overlap(), 1e-9);
+  const Diagnostics d = sim.diagnostics();
+  EXPECT_GT(d.exits, 10u);
+  EXPECT_GT(d.reflections, 10u);
+  EXPECT_EQ(d.exits, d.reinsertions);  // nothing pending in a dilute top region
+  EXPECT_GT(d.wall_collisions, 1000u);
+}
+
+TEST(Simulation, FramesAreConsistent) {
+  SceneDesc s = paper_hopper(3.0);
+  s.pairs_every = 2;
+  Simulation sim(s);
+  std::int64_t n = 0;
+  sim.run([&](const Frame& f) {
+    EXPECT_EQ(f.index, n);
+    EXPECT_NEAR(f.time, n * s.tau, 1e-12);
+    EXPECT_NEAR(f.tau, s.tau, 1e-12);
+    double ncoll = 0, count = 0;
+    for (std::size_t b = 0; b < f.grid.size(); ++b) {
+      ncoll += f.fields.ncoll[b];
+      count += f.fields.count[b];
+      // frictionless: I is along r, so the stress is symmetric
+      EXPECT_NEAR(f.fields.sxy[b], f.fields.syx[b], 1e-9 * (1 + std::abs(f.fields.sxy[b])));
+      EXPECT_GE(f.fields.sxx[b], 0.0);
+      EXPECT_GE(f.fields.syy[b], 0.0);
+    }
+    EXPECT_EQ(ncoll, static_cast<double>(f.diag.window_collisions));
+    EXPECT_EQ(count, static_cast<double>(s.n));
+    std::uint64_t per_disk = 0;
+    for (auto c : f.collisions) per_disk += c;
+    EXPECT_EQ(per_disk, 2 * f.diag.window_collisions);
+    if (n % 2 == 0) {
+      std::uint64_t pairs = 0;
+      for (std::size_t k = 0; k < f.pairs.size(); ++k) {
+        pairs += f.pairs[k].count;
+        EXPECT_LT(f.pairs[k].i, f.pairs[k].j);
+        if (k > 0) {
+          EXPECT_TRUE(f.pairs[k - 1].i < f.pairs[k].i ||
+                      (f.pairs[k - 1].i == f.pairs[k].i && f.pairs[k - 1].j < f.pairs[k].j));
+        }
+      }
+      EXPECT_EQ(pairs, f.diag.window_collisions);
+    } else {
+      EXPECT_TRUE(f.pairs.empty());
+    }
+    ++n;
+  });
+  EXPECT_EQ(n, 60);
+}
+
+TEST(Simulation, FreeFallFollowsParabolaAndHitsFloorOnTime) {
+  SceneDesc s;
+  s.n = 1;
+  s.species = {{1.0, 1.0}};
+  s.base = BaseKind::Closed;
+  s.temperature = 0;
+  s.duration = 20;
+  s.tau = 0.25;
+  s.gravity = {0.0, -1.0};
+  Simulation sim(s);
+  const Vec2 p0{7.0, 50.0}, v0{0.3, 0.5};
+  sim.set_state({p0}, {v0});
+  const double h = p0.y - 0.5;                        // centre height above contact
+  const double t_hit = v0.y + std::sqrt(v0.y * v0.y + 2 * h);  // g = 1
+  std::vector<Frame> frames;
+  sim.run_until(t_hit - 1e-9, [&](const Frame& f) { frames.push_back(f); });
+  EXPECT_EQ(sim.diagnostics().wall_collisions, 0u);
+  for (const Frame& f : frames) {
+    const double t = f.time;
+    EXPECT_NEAR(f.position[0].x, p0.x + v0.x * t, 1e-12);
+    EXPECT_NEAR(f.position[0].y, p0.y + v0.y * t - 0.5 * t * t, 1e-11);
+    EXPECT_NEAR(f.velocity[0].y, v0.y - t, 1e-12);
+  }
+  sim.run_until(t_hit + 1e-9, {});
+  EXPECT_EQ(sim.diagnostics().wall_collisions, 1u);
+}
+
+TEST(Simulation, SameSeedGivesBitIdenticalFrames) {
+  SceneDesc s = paper_hopper(1.5);
+  Simulation a(s), b(s);
+  std::vector<Frame> fa, fb;
+  a.run([&](const Frame& f) { fa.push_back(f); });
+  b.run([&](const Frame& f) { fb.push_back(f); });
+  ASSERT_EQ(fa.size(), fb.size());
+  for (std::size_t k = 0; k < fa.size(); ++k) {
+    EXPECT_EQ(fa[k].position, fb[k].position);
+    EXPECT_EQ(fa[k].velocity, fb[k].velocity);
+    EXPECT_EQ(fa[k].collisions, fb[k].collisions);
+    EXPECT_EQ(fa[k].pairs, fb[k].pairs);
+    EXPECT_EQ(fa[k].fields.sxx, fb[k].fields.sxx);
+    EXPECT_EQ(fa[k].fields.syy, fb[k].fields.syy);
+    EXPECT_EQ(fa[k].diag.collisions, fb[k].diag.collisions);
+    EXPECT_EQ(fa[k].diag.kinetic_energy, fb[k].diag.kinetic_energy);
+  }
+  // A different seed gives a different run.
+  s.seed = 2;
+  Simulation c(s);
+  std::vector<Frame> fc;
+  c.run([&](const Frame& f) { fc.push_back(f); });
+  EXPECT_NE(fc.back().position, fa.back().position);
+}
+
+TEST(Simulation, CloneContinuesIdentically) {
+  Simulation a(paper_hopper(2.0));
+  a.run_until(0.5, {});
+  Simulation b = a.clone();
+  Frame la, lb;
+  a.run([&](const Frame& f) { la = f; });
+  b.run([&](const Frame& f) { lb = f; });
+  EXPECT_EQ(la.position, lb.position);
+  EXPECT_EQ(la.diag.collisions, lb.diag.collisions);
+}
+
+TEST(Simulation, StopFlagEndsAtLastCompleteWindow) {
+  SceneDesc s = paper_hopper(100.0);
+  Simulation sim(s);
+  std::atomic<bool> stop{false};
+  std::int64_t frames = 0;
+  double last_end = 0;
+  const RunStats st = sim.run(
+      [&](const Frame& f) {
+        ++frames;
+        last_end = f.time + f.tau;
+        if (frames == 5) stop = true;
+      },
+      &stop);
+  EXPECT_TRUE(st.interrupted);
+  EXPECT_FALSE(st.stop_reason.empty());
+  EXPECT_EQ(st.frames, frames);
+  EXPECT_GE(frames, 5);
+  EXPECT_LE(frames, 6);
+  EXPECT_GE(st.sim_time, last_end);
+  EXPECT_LT(st.sim_time, last_end + s.tau);
+}
+
+TEST(Simulation, WallClockWatchdogStops) {
+  SceneDesc s = paper_hopper(1000.0);
+  s.max_wall_seconds = 0.3;
+  Simulation sim(s);
+  const RunStats st = sim.run({});
+  EXPECT_TRUE(st.interrupted);
+  EXPECT_NE(st.stop_reason.find("max_wall_seconds"), std::string::npos) << st.stop_reason;
+  EXPECT_LT(st.wall_seconds, 5.0);
+}
+
+TEST(Simulation, PaperSystemFitsAndTooManyDisksThrow) {
+  SceneDesc s = paper_hopper(1.0);
+  EXPECT_NO_THROW(Simulation{s});
+  s.n = 1200;
+  try {
+    Simulation sim(s);
+    FAIL() << "expected an Error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("do not fit"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Simulation, RandomPlacementHasNoOverlap) {
+  SceneDesc s = elastic_gas(400, 0.3);
+  s.init = InitKind::Random;
+  Simulation sim(s);
+  EXPECT_LT(sim.max_overlap(), 0.0);
+  SceneDesc dense = elastic_gas(400, 0.85);
+  dense.init = InitKind::Random;
+  EXPECT_THROW(Simulation{dense}, Error);
+}
+
+TEST(Simulation, InitialTemperatureAndZeroDrift) {
+  SceneDesc s = elastic_gas(2000, 0.3);
+  s.temperature = 0.7;
+  Simulation sim(s);
+  Frame f0;
+  sim.run_until(s.tau, [&](const Frame& f) { f0 = f; });
+  double v2 = 0;
+  Vec2 p{};
+  for (const Vec2& v : f0.velocity) {
+    v2 += norm2(v);
+    p += v;
+  }
+  EXPECT_NEAR(v2 / 2 / s.n, 0.7, 1e-12);
+  EXPECT_NEAR(p.x, 0.0, 1e-9);
+  EXPECT_NEAR(p.y, 0.0, 1e-9);
+}
+
+TEST(Simulation, GeneralScenes) {
+  // One disk in a periodic box without gravity: straight line, wraps.
+  SceneDesc one = elastic_gas(1, 0.01, 5.0);
+  Simulation a(one);
+  a.set_state({{1.0, 1.0}}, {{3.0, -2.0}});
+  Frame last;
+  a.run([&](const Frame& f) { last = f; });
+  const double t = last.time, L = one.width;
+  EXPECT_NEAR(last.position[0].x, std::fmod(1.0 + 3.0 * t, L), 1e-9);
+  EXPECT_NEAR(last.position[0].y, std::fmod(1.0 - 2.0 * t + 10 * L, L), 1e-9);
+
+  // Periodic x only with a closed floor and sideways gravity; bidisperse, inelastic.
+  SceneDesc s;
+  s.n = 200;
+  s.width = 15;
+  s.height = 30;
+  s.periodic_x = true;
+  s.base = BaseKind::Closed;
+  s.gravity = {0.3, -1.0};
+  s.duration = 3.0;
+  Simulation b(s);
+  const RunStats st = b.run({});
+  EXPECT_EQ(st.stop_reason, "");
+  EXPECT_LT(b.max_overlap(), 1e-9);
+
+  // Periodic in y with walls in x (a vertical channel), no outlet.
+  SceneDesc ch;
+  ch.n = 150;
+  ch.width = 10;
+  ch.height = 30;
+  ch.periodic_y = true;
+  ch.duration = 3.0;
+  Simulation c(ch);
+  c.run({});
+  EXPECT_LT(c.max_overlap(), 1e-9);
+  EXPECT_EQ(c.diagnostics().exits, 0u);
+}
+
+TEST(Simulation, BlockedReinsertionIsRetriedNeverLost) {
+  // A narrow box with a wide outlet: disks re-inserted at rest near the lid
+  // block the next insertions for a while, so some disks must wait.
+  SceneDesc s;
+  s.n = 90;
+  s.species = {{1.0, 1.0}};
+  s.width = 8;
+  s.height = 12;
+  s.opening = 5;
+  s.reflect_probability = 0.0;
+  s.reinsert_zero_velocity = true;
+  s.duration = 10.0;
+  s.pairs_every = 0;
+  Simulation sim(s);
+  std::uint64_t most_pending = 0, pending_at_start = 0;
+  sim.run([&](const Frame& f) {
+    ASSERT_EQ(f.position.size(), 90u);
+    ASSERT_LE(f.diag.reinsertions, f.diag.exits);
+    // counts are the snapshot at the window start, counters at its end
+    double count = 0;
+    for (double c : f.fields.count) count += c;
+    EXPECT_EQ(count + static_cast<double>(pending_at_start), 90.0);
+    pending_at_start = f.diag.exits - f.diag.reinsertions;
+    most_pending = std::max(most_pending, pending_at_start);
+  });
+  const Diagnostics d = sim.diagnostics();
+  EXPECT_GT(d.reinsertions, 20u);
+  EXPECT_GT(most_pending, 0u);
+  EXPECT_EQ(d.reflections, 0u);
+  EXPECT_LT(sim.max_overlap(), 1e-9);
+}
