@@ -188,6 +188,9 @@ StretchedExpFit fit_stretched_exponential(std::span<const double> s, std::span<c
   const double lambda = std::exp(p(0)), b = fixed_beta ? beta : p(1);
   if (!std::isfinite(lambda) || lambda > 1e3 * xs.back() || lambda < 1e-6)
     return fail(fmt::format("not converged: lambda ran away to {:.3g}", lambda));
+  if (lambda < 0.1 * xs.front())
+    return fail(fmt::format("not resolved: the correlation is gone by the first separation {:g} (lambda -> {:.2g})",
+                            xs.front(), lambda));
   if (!fixed_beta && !(b > 0.01 && b < 20)) return fail(fmt::format("not converged: beta ran away to {:.3g}", b));
 
   Eigen::VectorXd r(out.points);

@@ -29,7 +29,9 @@ Fit fit_power_law(std::span<const double> x, std::span<const double> y, std::spa
 // Stretched exponential C(s) = exp[-(s/λ)^β] by Levenberg–Marquardt on the
 // unweighted residuals, λ (and β unless `fixed_beta`) free, starting from
 // λ = lambda_guess. Not converged when the solver does not report
-// convergence or λ runs away (> 1e3 · max s) or β leaves (0.01, 20).
+// convergence, λ runs away (> 1e3 · max s), λ is unresolved (< 0.1 · the
+// smallest s > 0: the correlation is gone by the first point) or β leaves
+// (0.01, 20).
 //
 //   auto f = fit_stretched_exponential(sep, C, 0.55, true, 5.0);
 StretchedExpFit fit_stretched_exponential(std::span<const double> s, std::span<const double> C, double beta,

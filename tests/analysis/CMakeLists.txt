@@ -8,3 +8,15 @@ add_executable(test_analysis_run test_run_analysis.cpp ${PROJECT_SOURCE_DIR}/app
 target_link_libraries(test_analysis_run PRIVATE hopperflow::analysis hopperflow::io hopperflow::scene
   CLI11::CLI11 GTest::gtest_main)
 gtest_discover_tests(test_analysis_run)
+
+# Paper-size performance (writes a ~20 000-frame synthetic run once): ctest -L validate.
+add_executable(test_analysis_paper_size test_paper_size.cpp)
+target_link_libraries(test_analysis_paper_size PRIVATE hopperflow::analysis hopperflow::io hopperflow::scene
+  GTest::gtest_main)
+gtest_discover_tests(test_analysis_paper_size PROPERTIES LABELS validate)
+
+# End to end on a short real run (the engine is linked in this test only).
+add_executable(test_analysis_e2e test_end_to_end.cpp)
+target_link_libraries(test_analysis_e2e PRIVATE hopperflow::analysis hopperflow::engine hopperflow::io
+  hopperflow::scene GTest::gtest_main)
+gtest_discover_tests(test_analysis_e2e)

@@ -26,14 +26,17 @@ struct SyntheticRun {
   double syy_slope = 0.5;    // σ_yy = 20 + syy_slope · (H - y)
   int chain = 10;            // disks 0..chain-1 form one vertical chain
   std::int64_t trajectory_every = 4, pairs_every = 2;
+  std::int64_t background_pairs = 1;  // pairs (i, i+1) of single collisions among the other disks
+  double region_y0 = 10, region_y1 = 30;
 };
 
 inline SceneDesc synthetic_scene(const SyntheticRun& s) {
   return scene::parse_scene_text(
       fmt::format("version = 1\nname = \"synthetic\"\n[particles]\nn = {}\ndiameters = [1.0]\nfractions = [1.0]\n"
                   "[box]\nwidth = {}\nheight = {}\n[hopper]\nopening = 4\n[run]\nduration = {}\ntau = {}\nseed = 3\n"
-                  "[output]\ntrajectory_every = {}\npairs_every = {}\n[analysis]\ndiscard = {}\nregion_y = [10, 30]\n",
-                  s.n, s.width, s.height, s.frames * s.tau, s.tau, s.trajectory_every, s.pairs_every, s.discard),
+                  "[output]\ntrajectory_every = {}\npairs_every = {}\n[analysis]\ndiscard = {}\nregion_y = [{}, {}]\n",
+                  s.n, s.width, s.height, s.frames * s.tau, s.tau, s.trajectory_every, s.pairs_every, s.discard,
+                  s.region_y0, s.region_y1),
       "synthetic.toml");
 }
 
@@ -82,7 +85,8 @@ inline void write_synthetic_run(const std::filesystem::path& path, const Synthet
     }
     f.pairs.clear();
     for (int i = 0; i + 1 < s.chain; ++i) f.pairs.push_back({static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(i + 1), 50});
-    f.pairs.push_back({static_cast<std::uint32_t>(s.chain + 1), static_cast<std::uint32_t>(s.chain + 2), 1});
+    for (std::int64_t m = 0; m < s.background_pairs && s.chain + m + 2 < s.n; ++m)
+      f.pairs.push_back({static_cast<std::uint32_t>(s.chain + 1 + m), static_cast<std::uint32_t>(s.chain + 2 + m), 1});
     f.diag = {};
     f.diag.exits = static_cast<std::uint64_t>((k + 1) / 2);  // one exit every two windows
     f.diag.reinsertions = f.diag.exits;

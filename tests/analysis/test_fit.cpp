@@ -90,6 +90,12 @@ TEST(FitStretchedExponential, NoDecayIsNotConverged) {
   EXPECT_FALSE(f.converged);
   EXPECT_FALSE(f.lambda.available());
   EXPECT_FALSE(f.message.empty());
+  // Gone by the first separation: λ is not resolved by the data.
+  std::vector<double> gone(10, 0.0);
+  gone[0] = 1.0;
+  const auto unresolved = fit_stretched_exponential(s, gone, 0.55, true, 5.0);
+  EXPECT_FALSE(unresolved.converged);
+  EXPECT_FALSE(unresolved.lambda.available()) << unresolved.lambda.value;
   const auto few = fit_stretched_exponential(std::vector<double>{0, 1}, std::vector<double>{1, 0.5}, 0.55, false, 1);
   EXPECT_FALSE(few.converged);
   EXPECT_NE(few.message.find("need at least 3"), std::string::npos) << few.message;
