@@ -1,9 +1,114 @@
-// Placeholder until the owner of `hopper figures` lands it.
+// `hopper figures RUN.h5... -o DIR`: PNG panels of the paper's 13 figures,
+// each with a CSV of the plotted numbers (README section "render", Figures).
+#include <fmt/core.h>
+
+#include <chrono>
+#include <filesystem>
+#include <memory>
+
+#include "analysis/results.h"
 #include "app/commands.h"
 #include "core/error.h"
+#include "io/run_reader.h"
+#include "render/figures/figures.h"
 
 namespace hopperflow::app {
-void add_figures_command(CLI::App& app) {
-  app.add_subcommand("figures", "(not yet available)")->callback([] { throw Error("'hopper figures' is not implemented yet"); });
+namespace {
+
+struct FiguresArgs {
+  std::vector<std::string> files;
+  std::string output;
+  int width = 1200;
+  double scale = 1.0;
+  bool quiet = false;
+  std::vector<double> region_y;
+  std::optional<double> wall_margin, discard;
+  analysis::AnalysisOptions options;
+};
+
+void run_figures(FiguresArgs& a) {
+  if (a.width < 600 || a.width > 8000) throw Error(fmt::format("--width must be in [600, 8000] px, got {}", a.width));
+  if (!(a.scale >= 0.5 && a.scale <= 4)) throw Error(fmt::format("--scale must be in [0.5, 4], got {:g}", a.scale));
+  auto& o = a.options;
+  if (!a.region_y.empty()) o.region_y0 = a.region_y[0], o.region_y1 = a.region_y[1];
+  o.wall_margin = a.wall_margin;
+  o.discard = a.discard;
+  o.chain_windows = 0;  // no figure shows chains
+  if (!(o.beta > 0)) throw Error(fmt::format("--beta must be > 0, got {:g}", o.beta));
+  if (!(o.max_lag > 0)) throw Error(fmt::format("--max-lag must be > 0, got {:g}", o.max_lag));
+
+  // Fail on an unusable output directory before spending time on the analysis.
+  std::filesystem::path dir(a.output);
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir))
+    throw Error(fmt::format("{}: cannot create output directory ({})", a.output, ec ? ec.message() : "not a directory"));
+
+  std::vector<analysis::RunAnalysis> runs;
+  for (const auto& file : a.files) {
+    const auto start = std::chrono::steady_clock::now();
+    try {
+      io::RunReader run(file);
+      runs.push_back(analysis::analyze_run(run, o));
+    } catch (const Error& e) {
+      std::string why = e.what();
+      throw Error(why.find(file) == std::string::npos ? file + ": analysis failed: " + why : why);
+    }
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (!a.quiet) fmt::print("analysed {} ({} frames) in {:.2f} s\n", file, runs.back().frames, secs);
+  }
+  const auto sweep = analysis::analyze_sweep(std::move(runs));
+  auto plans = render::figures::plan_figures(sweep);
+
+  // Everything scales with the width; --scale enlarges text, lines and markers on top.
+  render::plot::RenderOptions ro;
+  const double k = a.width / 1200.0;
+  ro.width = a.width;
+  ro.map_panel_width = static_cast<int>(600 * k);
+  ro.font_px *= k * a.scale;
+  ro.line_px *= k * a.scale;
+  ro.marker_px *= k * a.scale;
+
+  const auto start = std::chrono::steady_clock::now();
+  auto written = render::figures::write_figures(plans, dir, ro);
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  for (const auto& w : written)
+    if (!a.quiet) fmt::print("  fig {:2d}  {}  ({}x{}) + .csv\n", w.number, w.png.string(), w.width, w.height);
+  int skipped = 0;
+  for (const auto& p : plans)
+    if (!p.figure) {
+      ++skipped;
+      fmt::print("  fig {:2d}  skipped ({}): {}\n", p.number, p.name, p.skipped);
+    }
+  fmt::print("{} figures written to {} in {:.1f} s{}\n", written.size(), a.output, secs,
+             skipped ? fmt::format(", {} skipped", skipped) : "");
 }
+
+}  // namespace
+
+void add_figures_command(CLI::App& app) {
+  auto args = std::make_shared<FiguresArgs>();
+  auto* cmd = app.add_subcommand("figures", "PNG panels (+ CSV of the plotted data) of the paper's 13 figures");
+  cmd->add_option("runs", args->files, "Run files (H5MD, from `hopper run`); several openings for the sweep figures")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("-o,--output", args->output, "Output directory for figNN_*.png and figNN_*.csv")->required();
+  cmd->add_option("--width", args->width, "Width of a line-plot figure [px]; fonts and lines scale with it")
+      ->capture_default_str();
+  cmd->add_option("--scale", args->scale, "Extra factor on text, line and marker sizes")->capture_default_str();
+  cmd->add_flag("-q,--quiet", args->quiet, "Print only skipped figures and where the figures went");
+  cmd->add_option("--region-y", args->region_y, "Analysis region y0,y1 [d] (default: the run's analysis.region_y)")
+      ->delimiter(',')
+      ->expected(2);
+  cmd->add_option("--wall-margin", args->wall_margin, "Width excluded at each side wall [d] (default: the run's)");
+  cmd->add_option("--discard", args->discard, "Transient dropped before analysis [time] (default: the run's)");
+  auto& o = args->options;
+  cmd->add_option("--max-lag", o.max_lag, "Largest autocorrelation lag [time] (default 10, lowered for short runs)")
+      ->each([&o](const std::string&) { o.max_lag_auto = false; });
+  cmd->add_option("--beta", o.beta, "Fixed stretched-exponential exponent")->capture_default_str();
+  cmd->add_option("--blocks", o.blocks, "Contiguous time blocks for error bars")->capture_default_str();
+  cmd->add_option("--bootstrap", o.bootstrap, "Bootstrap resamples of the blocks")->capture_default_str();
+  cmd->callback([args] { run_figures(*args); });
+}
+
 }  // namespace hopperflow::app

@@ -119,6 +119,7 @@ void layout_legend(const Axes& ax, const TextMeasure& m, const Sizes& sz, PanelL
         std::size_t hits = std::count_if(pts.begin(), pts.end(), [&](auto q) { return r.contains(q.first, q.second); });
         if (hits < best) best = hits, choice = c;
       }
+      p.legend_hits = best;
     }
   }
   p.has_legend = true;
@@ -239,7 +240,8 @@ std::pair<double, double> axis_limits(const Axes& ax, bool x_axis) {
   if (!(lo <= hi)) throw Error(fmt::format("plot: no plottable {} values for axis '{}'", x_axis ? "x" : "y",
                                            plain_text(spec.label)));
   if (spec.min && spec.max) return {lo, hi};
-  auto nice = spec.scale == Scale::Log ? nice_log_limits(lo, hi) : nice_limits(lo, hi, 5);
+  // A fine step keeps the padding around the data to at most one small step.
+  auto nice = spec.scale == Scale::Log ? nice_log_limits(lo, hi) : nice_limits(lo, hi, 10);
   return {spec.min.value_or(nice.first), spec.max.value_or(nice.second)};
 }
 
@@ -267,7 +269,43 @@ std::vector<double> map_levels(const Map& map) {
   return edges;
 }
 
+namespace {
+FigureLayout layout_once(const Figure& fig, const RenderOptions& opt, const TextMeasure& m);
+}
+
 FigureLayout layout_figure(const Figure& fig, const RenderOptions& opt, const TextMeasure& m) {
+  // A legend that would hide data gets room: the y axis is extended upward
+  // until the data sit below it (only for axes without a fixed maximum).
+  Figure f = fig;
+  for (int attempt = 0;; ++attempt) {
+    FigureLayout lay = layout_once(f, opt, m);
+    bool changed = false;
+    for (std::size_t i = 0; i < f.panels.size() && attempt < 3; ++i) {
+      Axes& ax = f.panels[i];
+      const PanelLayout& p = lay.panels[i];
+      if (!p.has_legend || p.legend_hits == 0 || ax.y.max || ax.legend != LegendPlace::Best) continue;
+      double frac = std::min(0.6, (p.legend.h + 0.8 * lay.font_px) / p.plot.h);
+      if (ax.y.scale == Scale::Log) {
+        double llo = std::log10(p.y.lo), lhi = std::log10(p.y.hi);
+        ax.y.max = std::pow(10.0, llo + (lhi - llo) / (1 - frac));
+      } else {
+        ax.y.max = p.y.lo + (p.y.hi - p.y.lo) / (1 - frac);
+      }
+      if (!ax.y.min) ax.y.min = p.y.lo;
+      // Round the new top to a tick value so the frame still ends on a tick.
+      Ticks t = make_ticks(ax.y.scale, *ax.y.min, *ax.y.max, 6);
+      if (ax.y.scale == Scale::Linear && t.major.size() >= 2) {
+        double step = t.major[1] - t.major[0];
+        ax.y.max = std::ceil(*ax.y.max / step - 1e-9) * step;
+      }
+      changed = true;
+    }
+    if (!changed) return lay;
+  }
+}
+
+namespace {
+FigureLayout layout_once(const Figure& fig, const RenderOptions& opt, const TextMeasure& m) {
   if (fig.panels.empty()) throw Error(fmt::format("plot: figure '{}' has no panels", fig.name));
   Sizes sz{opt.font_px};
   const double F = sz.F, LF = sz.label();
@@ -402,6 +440,7 @@ FigureLayout layout_figure(const Figure& fig, const RenderOptions& opt, const Te
   }
   return lay;
 }
+}  // namespace
 
 std::vector<std::pair<std::string, std::string>> overlapping_texts(const FigureLayout& lay) {
   std::vector<const TextItem*> all;

@@ -89,6 +89,7 @@ struct PanelLayout {
   ColorbarLayout colorbar;
   bool has_legend = false;
   Rect legend;
+  std::size_t legend_hits = 0;  // data points (and line samples) under the legend
   std::vector<LegendEntry> legend_entries;
   std::vector<TextItem> texts;  // tick labels, axis labels, title, tag, colorbar labels, legend title
 };

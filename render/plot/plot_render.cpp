@@ -9,6 +9,7 @@
 
 #include "core/error.h"
 #include "render/colormap.h"
+#include "render/contour.h"
 #include "render/draw.h"
 #include "render/gl_context.h"
 #include "render/plot/rich_text.h"
@@ -58,6 +59,25 @@ bool clip_segment(Vec2& a, Vec2& b, const Rect& r) {
   a = {a0.x + t0 * dx, a0.y + t0 * dy};
   b = {a0.x + t1 * dx, a0.y + t1 * dy};
   return true;
+}
+
+// Value at (tx, ty) in the unit cell with corners v00 (bottom-left), v10, v01,
+// v11, on the four triangles around the centre (centre = mean of the corners):
+// the interpolant of render/contour.h.
+double split_cell_value(double v00, double v10, double v01, double v11, double tx, double ty) {
+  double vc = (v00 + v10 + v01 + v11) / 4;
+  // Barycentric weights inside the triangle (centre, corner a, corner b).
+  auto tri = [&](double ax, double ay, double va, double bx, double by, double vb) {
+    double det = (ax - 0.5) * (by - 0.5) - (bx - 0.5) * (ay - 0.5);
+    double wa = ((tx - 0.5) * (by - 0.5) - (bx - 0.5) * (ty - 0.5)) / det;
+    double wb = ((ax - 0.5) * (ty - 0.5) - (tx - 0.5) * (ay - 0.5)) / det;
+    return vc + wa * (va - vc) + wb * (vb - vc);
+  };
+  bool above_main = ty >= tx, above_anti = ty >= 1 - tx;
+  if (!above_main && !above_anti) return tri(0, 0, v00, 1, 0, v10);  // bottom
+  if (!above_main && above_anti) return tri(1, 0, v10, 1, 1, v11);   // right
+  if (above_main && above_anti) return tri(1, 1, v11, 0, 1, v01);    // top
+  return tri(0, 1, v01, 0, 0, v00);                                  // left
 }
 
 class Painter {
@@ -233,37 +253,40 @@ class Painter {
       render::Rgb c = cmap(t);
       return {c.r, c.g, c.b, 1};
     };
-    // Filled contour bands: the field interpolated bilinearly between box
-    // centres at every pixel and coloured by the band it falls in.
+    // Filled contour bands: at every pixel the field interpolated like
+    // render/contour.h does (each cell split into four triangles around its
+    // centre, centre = mean of the corners), so the isolines drawn below are
+    // exactly the band edges. Outside the box centres the edge values continue.
     const Rect& b = p.plot;
     int w = std::max(1, static_cast<int>(std::lround(b.w))), h = std::max(1, static_cast<int>(std::lround(b.h)));
     Image img(w, h, {0, 0, 0, 0});
     auto value = [&](int ix, int iy) {
       return m.values[static_cast<std::size_t>(std::clamp(iy, 0, m.ny - 1)) * m.nx + std::clamp(ix, 0, m.nx - 1)];
     };
+    const double sx = m.nx > 1 ? m.nx - 1 : 1e-9, sy = m.ny > 1 ? m.ny - 1 : 1e-9;
     for (int py = 0; py < h; ++py) {
       double y = p.y.from_px(b.y + py + 0.5);
-      double fy = (y - m.y0) / (m.y1 - m.y0) * m.ny - 0.5;
-      int iy = static_cast<int>(std::floor(fy));
-      double ty = fy - iy;
+      double fy = std::clamp((y - m.y0) / (m.y1 - m.y0) * m.ny - 0.5, 0.0, sy);
+      int iy = std::min(static_cast<int>(fy), std::max(0, m.ny - 2));
+      double ty = std::clamp(fy - iy, 0.0, 1.0);
       for (int px = 0; px < w; ++px) {
         double x = p.x.from_px(b.x + px + 0.5);
-        double fx = (x - m.x0) / (m.x1 - m.x0) * m.nx - 0.5;
-        int ix = static_cast<int>(std::floor(fx));
-        double tx = fx - ix;
-        double sum = 0, wsum = 0;
-        const double wts[4] = {(1 - tx) * (1 - ty), tx * (1 - ty), (1 - tx) * ty, tx * ty};
-        const double vals[4] = {value(ix, iy), value(ix + 1, iy), value(ix, iy + 1), value(ix + 1, iy + 1)};
-        for (int k = 0; k < 4; ++k)
-          if (std::isfinite(vals[k])) sum += wts[k] * vals[k], wsum += wts[k];
-        // The box under the pixel decides whether there is data at all.
-        double own = value(static_cast<int>(std::floor(fx + 0.5)), static_cast<int>(std::floor(fy + 0.5)));
+        double fx = std::clamp((x - m.x0) / (m.x1 - m.x0) * m.nx - 0.5, 0.0, sx);
+        int ix = std::min(static_cast<int>(fx), std::max(0, m.nx - 2));
+        double tx = std::clamp(fx - ix, 0.0, 1.0);
         Rgba8& out = img.at(px, py);
-        if (!std::isfinite(own) || wsum <= 0) {
+        double v00 = value(ix, iy), v10 = value(ix + 1, iy), v01 = value(ix, iy + 1), v11 = value(ix + 1, iy + 1);
+        double own = value(static_cast<int>(std::lround(fx)), static_cast<int>(std::lround(fy)));
+        double v;
+        if (std::isfinite(v00) && std::isfinite(v10) && std::isfinite(v01) && std::isfinite(v11)) {
+          v = split_cell_value(v00, v10, v01, v11, tx, ty);
+        } else if (std::isfinite(own)) {
+          v = own;  // next to a box without data: no interpolation
+        } else {
           out = {200, 200, 200, 255};
           continue;
         }
-        Color c = band_color(sum / wsum);
+        Color c = band_color(v);
         out = {static_cast<std::uint8_t>(std::lround(c.r * 255)), static_cast<std::uint8_t>(std::lround(c.g * 255)),
                static_cast<std::uint8_t>(std::lround(c.b * 255)), 255};
       }
@@ -271,6 +294,20 @@ class Painter {
     use_texture(&img);
     c_.image(img, {b.x, b.y}, {b.x + w, b.y + h});
     shapes();
+    // Isolines on the band edges (not the outermost ones, which bound the data).
+    render::ScalarGrid grid;
+    grid.nx = m.nx, grid.ny = m.ny;
+    grid.dx = (m.x1 - m.x0) / m.nx, grid.dy = (m.y1 - m.y0) / m.ny;
+    grid.x0 = m.x0 + grid.dx / 2, grid.y0 = m.y0 + grid.dy / 2;
+    grid.values = m.values;
+    for (std::size_t k = 1; k + 1 < edges.size(); ++k) {
+      bool zero = m.diverging && std::abs(edges[k]) < 1e-12 * (edges.back() - edges.front());
+      for (const auto& line : render::isolines(grid, edges[k])) {
+        std::vector<Vec2> pts;
+        for (Vec2 q : line) pts.push_back({p.x.to_px(q.x), p.y.to_px(q.y)});
+        path(pts, u(zero ? 2.0 : 1.2), {0.1f, 0.1f, 0.1f, zero ? 0.6f : 0.35f}, Line::Solid, b);
+      }
+    }
     for (const auto& o : m.outlines) {
       std::vector<Vec2> r = {{p.x.to_px(o.x0), p.y.to_px(o.y0)}, {p.x.to_px(o.x1), p.y.to_px(o.y0)},
                              {p.x.to_px(o.x1), p.y.to_px(o.y1)}, {p.x.to_px(o.x0), p.y.to_px(o.y1)},

@@ -9,6 +9,7 @@ namespace hopperflow::render::plot {
 namespace {
 
 constexpr double kEps = 1e-9;
+constexpr double kDecadeMode = 2.5;  // decades from which log axes label only powers of ten
 
 // Mantissa m ∈ {1, 2, 5} and exponent e with step = m·10^e.
 struct Step {
@@ -83,7 +84,7 @@ std::pair<double, double> nice_log_limits(double lo, double hi) {
     lo /= 1.5;
     hi *= 1.5;
   }
-  if (std::log10(hi / lo) >= 1.5)
+  if (std::log10(hi / lo) >= kDecadeMode)
     return {std::pow(10.0, std::floor(std::log10(lo) + kEps)), std::pow(10.0, std::ceil(std::log10(hi) - kEps))};
   // Round outward to 1-2-5 mantissas.
   auto below = mantissa_values(lo / 10.1, lo, {1, 2, 5});
@@ -136,7 +137,10 @@ Ticks log_ticks(double lo, double hi, int max_major) {
   int k1 = static_cast<int>(std::floor(std::log10(hi) + kEps));
   int decades_inside = k1 - k0 + 1;
 
-  if (decades_inside >= 2 && std::log10(hi / lo) >= 1.5) {
+  // Decade majors for wide ranges (or when 1-2-5 labels would be too many);
+  // 1-2-5 mantissas as plain numbers inside about two decades.
+  std::vector<double> major = mantissa_values(lo, hi, {1, 2, 5});
+  if (decades_inside >= 2 && (std::log10(hi / lo) >= kDecadeMode || static_cast<int>(major.size()) > max_major)) {
     int every = std::max(1, (decades_inside + max_major - 1) / std::max(1, max_major));
     for (int k = k0; k <= k1; ++k) {
       double v = std::pow(10.0, k);
@@ -155,7 +159,6 @@ Ticks log_ticks(double lo, double hi, int max_major) {
 
   // Short range: 1-2-5 mantissas, or all of 1..9, as plain numbers.
   const std::vector<int> all = {1, 2, 3, 4, 5, 6, 7, 8, 9};
-  std::vector<double> major = mantissa_values(lo, hi, {1, 2, 5});
   if (major.size() < 3) major = mantissa_values(lo, hi, all);
   if (major.size() < 2) return linear_ticks(lo, hi, max_major);
   t.major = major;

@@ -26,7 +26,7 @@ double nice_step(double lo, double hi, int target);
 //
 //   auto [a, b] = nice_limits(0.13, 9.7, 5);  // a == 0, b == 10
 std::pair<double, double> nice_limits(double lo, double hi, int target);
-// The log-axis analogue: widens to whole decades if the range spans ≥ 1.5 of them,
+// The log-axis analogue: widens to whole decades if the range spans ≥ 2.5 of them,
 // otherwise to 1-2-5 mantissas.
 std::pair<double, double> nice_log_limits(double lo, double hi);
 
@@ -37,8 +37,8 @@ Ticks linear_ticks(double lo, double hi, int target);
 
 // Ticks for a log axis over [lo, hi] (0 < lo < hi). Wide ranges get decade
 // majors labelled "10^{k}" (every m-th decade if there are more than `max_major`)
-// and minors at 2..9 × 10^k; ranges under ~1.5 decades get majors at 1-2-5 or
-// 1..9 mantissas labelled as plain numbers.
+// and minors at 2..9 × 10^k; ranges under 2.5 decades get majors at 1-2-5 (or
+// 1..9) mantissas labelled as plain numbers, unless those are more than `max_major`.
 //
 //   auto t = log_ticks(0.01, 100, 6);  // majors 0.01 ... 100 as 10^{-2} ... 10^{2}
 Ticks log_ticks(double lo, double hi, int max_major);

@@ -76,7 +76,11 @@ inline analysis::RunAnalysis synthetic_run(double opening, double A0 = 2.2) {
       sc.C.push_back(std::exp(-std::pow(s / lambda, 0.55)) + wiggle);
       sc.C_err.push_back(k == 0 ? 0.0 : 0.02);
     }
-    sc.fixed_beta = {true, {lambda, 0.05 * lambda, {}}, {0.55, 0.0, {}}, true, "", 17, 0.01};
+    sc.fixed_beta.beta_fixed = true;
+    sc.fixed_beta.lambda = {lambda, 0.05 * lambda, {}};
+    sc.fixed_beta.beta = {0.55, 0.0, {}};
+    sc.fixed_beta.converged = true;
+    sc.fixed_beta.points = 17;
     sc.free_beta = sc.fixed_beta;
     sc.y_1e = {lambda, 0.05 * lambda, {}};
     sc.lambda_04 = {lambda * std::pow(std::log(2.5), 1 / 0.55), 0.1, {}};

@@ -47,7 +47,7 @@ TEST(NiceLimits, WidenToStepMultiples) {
   auto [g, h] = nice_log_limits(0.03, 47);
   EXPECT_DOUBLE_EQ(g, 0.01);
   EXPECT_DOUBLE_EQ(h, 100.0);
-  auto [i, j] = nice_log_limits(1.8, 5.8);  // under 1.5 decades: 1-2-5 mantissas
+  auto [i, j] = nice_log_limits(1.8, 5.8);  // under 2.5 decades: 1-2-5 mantissas
   EXPECT_DOUBLE_EQ(i, 1.0);
   EXPECT_DOUBLE_EQ(j, 10.0);
   auto [k, l] = nice_log_limits(2.1, 4.5);
@@ -106,6 +106,18 @@ TEST(LogTicks, ManyDecadesThinOutMajors) {
   expect_values(t.major, {1e-2, 1, 1e2, 1e4, 1e6});
   EXPECT_TRUE(contains(t.minor, 1e-3));
   EXPECT_TRUE(contains(t.minor, 1e5));
+}
+
+TEST(LogTicks, TwoDecadesGetOneTwoFiveLabelsUnlessTooMany) {
+  Ticks t = log_ticks(0.05, 2, 8);
+  expect_values(t.major, {0.05, 0.1, 0.2, 0.5, 1, 2});
+  EXPECT_EQ(t.labels.front(), "0.05");
+  Ticks few = log_ticks(0.05, 2, 4);  // six 1-2-5 labels are too many: decades only
+  expect_values(few.major, {0.1, 1});
+  EXPECT_EQ(few.labels.back(), "10^{0}");
+  auto [a, b] = nice_log_limits(0.05, 1.5);
+  EXPECT_DOUBLE_EQ(a, 0.05);
+  EXPECT_DOUBLE_EQ(b, 2.0);
 }
 
 TEST(LogTicks, ShortRangesUseMantissas) {
