@@ -162,15 +162,24 @@ void ChainAccumulator::add(const ChainWindow& w, double time, std::span<const Ve
 
 namespace {
 
+// Mean of a time-ordered list; error from 10 contiguous blocks (consecutive
+// windows are correlated, so the plain standard error would be too small).
 Value mean_with_error(const std::vector<double>& v, std::string_view none) {
   if (v.empty()) return {kNaN, kNaN, std::string(none)};
   double m = 0;
   for (double x : v) m += x;
   m /= v.size();
+  constexpr std::size_t kBlocks = 10;
+  if (v.size() < 2 * kBlocks) return {m, kNaN, {}};
   double s2 = 0;
-  for (double x : v) s2 += (x - m) * (x - m);
-  const double err = v.size() > 1 ? std::sqrt(s2 / (v.size() - 1) / v.size()) : kNaN;
-  return {m, err, {}};
+  for (std::size_t b = 0; b < kBlocks; ++b) {
+    const std::size_t lo = v.size() * b / kBlocks, hi = v.size() * (b + 1) / kBlocks;
+    double bm = 0;
+    for (std::size_t i = lo; i < hi; ++i) bm += v[i];
+    bm /= hi - lo;
+    s2 += (bm - m) * (bm - m);
+  }
+  return {m, std::sqrt(s2 / (kBlocks - 1) / kBlocks), {}};
 }
 
 }  // namespace
