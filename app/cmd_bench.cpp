@@ -1,9 +1,211 @@
-// Placeholder until the owner of `hopper bench` lands it.
+// `hopper bench [--json] [--quick] [--repeats K]`: collisions per second of
+// the engine on fixed scenes (median of K repeats, one core). Each scene is
+// warmed up once (into dense flow / equilibrium); every repeat continues an
+// identical copy of that state for a fixed number of collisions, so repeats
+// differ only by machine noise.
+#include <fmt/core.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
 #include "app/commands.h"
 #include "core/error.h"
+#include "engine/simulation.h"
+#include "engine/standard_scenes.h"
 
 namespace hopperflow::app {
-void add_bench_command(CLI::App& app) {
-  app.add_subcommand("bench", "(not yet available)")->callback([] { throw Error("'hopper bench' is not implemented yet"); });
+namespace {
+
+struct BenchScene {
+  std::string name;
+  std::string description;
+  SceneDesc scene;
+  double warmup_time = 0;             // simulated time before measuring (if > 0)
+  double warmup_collisions_per_disk = 0;  // else: equilibrate this many collisions per disk
+  std::uint64_t collisions = 0;       // measured per repeat
+};
+
+struct BenchResult {
+  BenchScene bench;
+  double warmup_seconds = 0, warmup_sim_time = 0;
+  std::vector<double> rates;  // collisions / s per repeat
+  std::vector<double> events_per_collision;
+  double median = 0;
+  double engine_bytes_per_disk = 0, rss_bytes_per_disk = 0;
+};
+
+// Resident set size of this process in bytes (Linux), 0 if unknown.
+double resident_bytes() {
+  std::ifstream f("/proc/self/status");
+  std::string key;
+  while (f >> key) {
+    if (key == "VmRSS:") {
+      double kib = 0;
+      f >> kib;
+      return kib * 1024.0;
+    }
+    f.ignore(4096, '\n');
+  }
+  return 0;
 }
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n == 0 ? 0.0 : (n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]));
+}
+
+std::vector<BenchScene> scenes(bool quick) {
+  std::vector<BenchScene> out;
+  {
+    BenchScene b;
+    b.name = "paper_hopper";
+    b.description = "paper hopper, N = 1000, opening 6, frames every 0.05 with fields and pairs";
+    b.scene = engine::paper_hopper(1e9);
+    b.warmup_time = quick ? 2.0 : 5.0;
+    b.collisions = quick ? 300'000 : 3'000'000;
+    out.push_back(b);
+  }
+  {
+    BenchScene b;
+    b.name = "gas_1000";
+    b.description = "elastic monodisperse gas, phi = 0.70, periodic, no gravity, N = 1000";
+    b.scene = engine::elastic_gas(1000, 0.70, 1e9);
+    b.warmup_collisions_per_disk = quick ? 20 : 100;
+    b.collisions = quick ? 300'000 : 4'000'000;
+    out.push_back(b);
+  }
+  {
+    BenchScene b;
+    b.name = "gas_100000";
+    b.description = "elastic monodisperse gas, phi = 0.70, periodic, no gravity, N = 100000";
+    b.scene = engine::elastic_gas(100'000, 0.70, 1e9);
+    b.warmup_collisions_per_disk = quick ? 5 : 30;
+    b.collisions = quick ? 300'000 : 4'000'000;
+    out.push_back(b);
+  }
+  return out;
+}
+
+// Runs `sim` in chunks of simulated time until `collisions` more collisions happened.
+engine::RunStats run_collisions(engine::Simulation& sim, std::uint64_t collisions, double chunk) {
+  engine::RunStats total;
+  const std::uint64_t target = sim.diagnostics().collisions + collisions;
+  double t = sim.time();
+  while (sim.diagnostics().collisions < target) {
+    const engine::RunStats st = sim.run_until(t += chunk, {});
+    total.events += st.events;
+    total.collisions += st.collisions;
+    total.wall_seconds += st.wall_seconds;
+  }
+  return total;
+}
+
+BenchResult run_bench(const BenchScene& b, int repeats, bool verbose) {
+  using clock = std::chrono::steady_clock;
+  BenchResult r;
+  r.bench = b;
+  const double rss0 = resident_bytes();
+  const auto t0 = clock::now();
+  engine::Simulation warm(b.scene);
+  const double n = static_cast<double>(b.scene.n);
+  r.rss_bytes_per_disk = (resident_bytes() - rss0) / n;
+  r.engine_bytes_per_disk = static_cast<double>(warm.bytes_allocated()) / n;
+  // Warm-up; also yields the collision rate per unit simulated time for chunking.
+  if (b.warmup_time > 0) {
+    warm.run_until(b.warmup_time, {});
+  } else {
+    double t = 0, dt = 0.01;
+    const auto target = static_cast<std::uint64_t>(b.warmup_collisions_per_disk * n);
+    while (warm.diagnostics().collisions < target) {
+      warm.run_until(t += dt, {});
+      dt *= 1.5;
+    }
+  }
+  r.warmup_seconds = std::chrono::duration<double>(clock::now() - t0).count();
+  r.warmup_sim_time = warm.time();
+  const double per_time = static_cast<double>(warm.diagnostics().collisions) / std::max(1e-9, warm.time());
+  const double chunk = std::max(1e-3, static_cast<double>(b.collisions) / per_time / 20.0);
+  for (int k = 0; k < repeats; ++k) {
+    engine::Simulation sim = warm.clone();
+    const engine::RunStats st = run_collisions(sim, b.collisions, chunk);
+    r.rates.push_back(static_cast<double>(st.collisions) / st.wall_seconds);
+    r.events_per_collision.push_back(static_cast<double>(st.events) / static_cast<double>(st.collisions));
+    if (verbose) fmt::print(stderr, "  {} repeat {}: {:.3g} collisions/s\n", b.name, k + 1, r.rates.back());
+  }
+  r.median = median(r.rates);
+  return r;
+}
+
+}  // namespace
+
+void add_bench_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("bench", "Engine speed: collisions per second on fixed scenes (median of repeats)");
+  struct Options {
+    bool json = false, quick = false;
+    int repeats = 0;
+    std::vector<std::string> only;
+  };
+  auto opt = std::make_shared<Options>();
+  cmd->add_flag("--json", opt->json, "Print the results as JSON on stdout");
+  cmd->add_flag("--quick", opt->quick, "Short smoke version (short warm-up, few collisions, 2 repeats)");
+  cmd->add_option("--repeats", opt->repeats, "Repeats per scene (default 5, --quick 2)")->check(CLI::Range(1, 100));
+  cmd->add_option("--scene", opt->only, "Only these scenes (paper_hopper, gas_1000, gas_100000)");
+  cmd->callback([opt] {
+    const int repeats = opt->repeats > 0 ? opt->repeats : (opt->quick ? 2 : 5);
+    std::vector<BenchResult> results;
+    for (const BenchScene& b : scenes(opt->quick)) {
+      if (!opt->only.empty() && std::find(opt->only.begin(), opt->only.end(), b.name) == opt->only.end()) continue;
+      if (!opt->json) fmt::print(stderr, "bench {}: {} ...\n", b.name, b.description);
+      results.push_back(run_bench(b, repeats, !opt->json));
+    }
+    if (results.empty()) throw Error("hopper bench: no scene selected (known: paper_hopper, gas_1000, gas_100000)");
+    if (opt->json) {
+      nlohmann::json j;
+      j["compiler"] = fmt::format("g++ {}.{}", __GNUC__, __GNUC_MINOR__);
+      j["flags"] = "-O3 -fno-math-errno -ffp-contract=off (deterministic: no -ffast-math)";
+      j["quick"] = opt->quick;
+      for (const BenchResult& r : results) {
+        nlohmann::json s;
+        s["name"] = r.bench.name;
+        s["description"] = r.bench.description;
+        s["particles"] = r.bench.scene.n;
+        s["collisions_per_second"] = r.median;
+        s["repeats"] = r.rates;
+        s["collisions_per_repeat"] = r.bench.collisions;
+        s["events_per_collision"] = median(r.events_per_collision);
+        s["warmup_sim_time"] = r.warmup_sim_time;
+        s["warmup_seconds"] = r.warmup_seconds;
+        s["engine_bytes_per_disk"] = r.engine_bytes_per_disk;
+        s["rss_bytes_per_disk"] = r.rss_bytes_per_disk;
+        j["scenes"].push_back(s);
+      }
+      fmt::print("{}\n", j.dump(2));
+      return;
+    }
+    fmt::print("{:<14} {:>8} {:>14} {:>22} {:>10} {:>12} {:>10}\n", "scene", "N", "collisions/s", "min..max",
+               "events/coll", "bytes/disk", "warm-up");
+    for (const BenchResult& r : results) {
+      const auto [lo, hi] = std::minmax_element(r.rates.begin(), r.rates.end());
+      fmt::print("{:<14} {:>8} {:>14.4g} {:>22} {:>10.3f} {:>12.0f} {:>9.3g}s\n", r.bench.name, r.bench.scene.n,
+                 r.median, fmt::format("{:.3g}..{:.3g}", *lo, *hi), median(r.events_per_collision),
+                 r.engine_bytes_per_disk, r.warmup_seconds);
+    }
+    fmt::print("median of {} repeats of {} collisions each (--quick: {}); bytes/disk = engine allocations "
+               "(RSS growth: {})\n",
+               repeats, opt->quick ? "3e5" : "3e6-4e6", opt->quick ? "yes" : "no",
+               fmt::join([&] {
+                 std::vector<std::string> v;
+                 for (const auto& r : results) v.push_back(fmt::format("{} {:.0f}", r.bench.name, r.rss_bytes_per_disk));
+                 return v;
+               }(), ", "));
+  });
+}
+
 }  // namespace hopperflow::app
