@@ -110,7 +110,10 @@ struct Canvas::Impl {
 
   void push(const Vertex& v) { vertices.push_back(v); }
   void use_texture(GLuint tex) {
-    if (batches.empty() || batches.back().texture != tex) batches.push_back({tex, vertices.size(), 0});
+    if (batches.empty() || batches.back().texture != tex) {
+      close_batch();
+      batches.push_back({tex, vertices.size(), 0});
+    }
   }
   void close_batch() {
     if (!batches.empty()) batches.back().count = vertices.size() - batches.back().first;

@@ -4,6 +4,8 @@
 file(GLOB HOPPER_RENDER_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_executable(test_render ${HOPPER_RENDER_TESTS})
 target_link_libraries(test_render PRIVATE hopperflow::render_base PkgConfig::FFMPEG GTest::gtest_main)
+# Designated initialisers that leave members at their defaults are the point.
+target_compile_options(test_render PRIVATE -Wno-missing-field-initializers)
 gtest_discover_tests(test_render DISCOVERY_TIMEOUT 60)
 
 file(GLOB HOPPER_FIGURE_TESTS CONFIGURE_DEPENDS

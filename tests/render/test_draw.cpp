@@ -134,3 +134,24 @@ TEST(Canvas, MsaaContextGivesTheSameDisk) {
   EXPECT_NEAR(m.cx, 60.5, 0.2);
   EXPECT_NEAR(m.cy, 58.2, 0.2);
 }
+
+TEST(Canvas, InterleavedTextAndShapesAllDraw) {
+  // Shapes, text in two fonts and shapes again: every batch must reach the image.
+  GlContext gl(200, 100);
+  Canvas c(gl);
+  Font a(16), b(24);
+  c.clear({0, 0, 0, 1});
+  c.rect({0, 0}, {20, 20}, {1, 0, 0, 1});
+  c.text(a, "x", {40, 20}, {1, 0, 0, 1});
+  c.rect({60, 0}, {80, 20}, {1, 0, 0, 1});
+  c.text(b, "y", {100, 20}, {1, 0, 0, 1});
+  c.rect({140, 0}, {160, 20}, {1, 0, 0, 1});
+  const Image img = c.read();
+  EXPECT_EQ(img.at(10, 10)[0], 255);
+  EXPECT_EQ(img.at(70, 10)[0], 255);
+  EXPECT_EQ(img.at(150, 10)[0], 255);
+  int text_ink = 0;
+  for (int y = 0; y < 40; ++y)
+    for (int x = 30; x < 130; ++x) text_ink += (x < 60 || x >= 80) && img.at(x, y)[0] > 128;
+  EXPECT_GT(text_ink, 30);
+}
