@@ -8,6 +8,7 @@
 #include "app/commands.h"
 #include "core/error.h"
 #include "io/run_reader.h"
+#include "scene/scene_values.h"
 
 namespace hopperflow::app {
 namespace {
@@ -74,23 +75,11 @@ nlohmann::json info_json(const io::RunReader& run) {
   j["file_bytes"] = ec ? 0 : bytes;
   j["complete"] = st.complete;
   j["stop_reason"] = st.stop_reason;
-  j["scene"] = {{"name", s.name},
-                {"source", s.source_path},
-                {"width", s.width},
-                {"height", s.height},
-                {"base", s.base == BaseKind::Hopper ? "hopper" : "closed"},
-                {"opening", s.opening},
-                {"restitution", s.restitution},
-                {"wall_tangential", s.wall_tangential},
-                {"wall_normal", s.wall_normal},
-                {"reflect_probability", s.reflect_probability},
-                {"u_cut", s.u_cut},
-                {"duration", s.duration},
-                {"tau", s.tau},
-                {"seed", s.seed},
-                {"discard", s.discard},
-                {"region_y", {s.region_y0, s.region_y1}},
-                {"wall_margin", s.wall_margin}};
+  // Every parsed scene value under its dotted TOML key ("hopper.opening", ...).
+  nlohmann::json& scene = j["scene"];
+  for (const auto& [key, value] : scene::scene_values(s))
+    std::visit([&, k = key](const auto& v) { scene[k] = v; }, value);
+  scene["source"] = s.source_path;
   j["particles"] = run.particle_count();
   j["frames"] = frames;
   j["trajectory_frames"] = run.trajectory_frames().size();
@@ -113,29 +102,28 @@ nlohmann::json info_json(const io::RunReader& run) {
 
 void print_text(const nlohmann::json& j) {
   const auto& s = j["scene"];
-  fmt::print("{}: {} run of scene '{}'{}\n", j["file"].get<std::string>(),
-             j["complete"].get<bool>() ? "complete" : "INCOMPLETE", s["name"].get<std::string>(),
-             j["complete"].get<bool>() ? ""
-             : fmt::format(" (stopped: {})", j["stop_reason"].get<std::string>().empty()
-                                                  ? "no reason recorded"
-                                                  : j["stop_reason"].get<std::string>()));
+  auto num = [&](const char* key) { return s[key].get<double>(); };
+  bool complete = j["complete"].get<bool>();
+  std::string reason = j["stop_reason"].get<std::string>();
+  fmt::print("{}: {} run of scene '{}'{}\n", j["file"].get<std::string>(), complete ? "complete" : "INCOMPLETE",
+             s["name"].get<std::string>(),
+             complete ? "" : fmt::format(" (stopped: {})", reason.empty() ? "no reason recorded" : reason));
   fmt::print("  scene      {} disks, box {:g} x {:g}, {} base, opening {:g}, mu = {:g}, mu_wall = {:g}, p = {:g}, "
              "seed {}\n",
-             j["particles"].get<std::int64_t>(), s["width"].get<double>(), s["height"].get<double>(),
-             s["base"].get<std::string>(), s["opening"].get<double>(), s["restitution"].get<double>(),
-             s["wall_tangential"].get<double>(), s["reflect_probability"].get<double>(), s["seed"].get<std::uint64_t>());
+             j["particles"].get<std::int64_t>(), num("box.width"), num("box.height"),
+             s["hopper.base"].get<std::string>(), num("hopper.opening"), num("collisions.restitution"),
+             num("collisions.wall_tangential"), num("hopper.reflect_probability"), s["run.seed"].get<std::int64_t>());
   fmt::print("  frames     {} (tau = {:g}; {} with positions), simulated time {:g} of {:g}\n",
-             j["frames"].get<std::int64_t>(), s["tau"].get<double>(), j["trajectory_frames"].get<std::size_t>(),
+             j["frames"].get<std::int64_t>(), num("run.tau"), j["trajectory_frames"].get<std::size_t>(),
              j["time"].get<double>(), j["duration"].get<double>());
   fmt::print("  events     {} ({} disk-disk collisions, {} wall collisions)\n", j["events"].get<std::uint64_t>(),
              j["collisions"].get<std::uint64_t>(), j["wall_collisions"].get<std::uint64_t>());
   fmt::print("  outlet     {} exits, {} reflections, {} re-insertions\n", j["exits"].get<std::uint64_t>(),
              j["reflections"].get<std::uint64_t>(), j["reinsertions"].get<std::uint64_t>());
-  auto region = s["region_y"];
+  auto region = s["analysis.region_y"];
   fmt::print("  flow       mean v_y = {:.4f} in y in [{:g}, {:g}], {:g} from the walls, over {} {}\n",
              j["mean_vy"].get<double>(), region[0].get<double>(), region[1].get<double>(),
-             s["wall_margin"].get<double>(), j["mean_vy_frames"].get<std::int64_t>(),
-             j["mean_vy_over"].get<std::string>());
+             num("analysis.wall_margin"), j["mean_vy_frames"].get<std::int64_t>(), j["mean_vy_over"].get<std::string>());
   fmt::print("  speed      {:.2f} M events/s ({:.2f} M collisions/s) over {:.1f} s wall time\n",
              j["events_per_second"].get<double>() / 1e6, j["collisions_per_second"].get<double>() / 1e6,
              j["wall_seconds"].get<double>());

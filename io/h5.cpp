@@ -175,44 +175,41 @@ std::vector<std::int64_t> read_attr_ints(hid_t obj, const char* name, const std:
   return v;
 }
 
-std::string read_attr_string(hid_t obj, const char* name, const std::string& ctx) {
-  Handle a = open_attr(obj, name, ctx);
-  Handle ftype(H5Aget_type(a.get()));
-  if (H5Tget_class(ftype.get()) != H5T_STRING) throw Error(fmt::format("{}: attribute '{}' is not a string", ctx, name));
-  if (H5Tis_variable_str(ftype.get()) > 0) {
+namespace {
+
+// Reads a scalar string (fixed or variable length) through `read(mem_type, buffer)`.
+template <class Read>
+std::string read_string(hid_t file_type, const std::string& ctx, const std::string& what, Read&& read) {
+  if (H5Tget_class(file_type) != H5T_STRING) throw Error(fmt::format("{}: {} is not a string", ctx, what));
+  if (H5Tis_variable_str(file_type) > 0) {
     char* s = nullptr;
     Handle mt(H5Tcopy(H5T_C_S1));
     H5Tset_size(mt.get(), H5T_VARIABLE);
-    check_status(H5Aread(a.get(), mt.get(), &s), ctx, fmt::format("cannot read attribute '{}'", name));
+    check_status(read(mt.get(), static_cast<void*>(&s)), ctx, fmt::format("cannot read {}", what));
     std::string out = s ? s : "";
     H5free_memory(s);
     return out;
   }
-  std::size_t size = H5Tget_size(ftype.get());
-  std::string buf(size, '\0');
-  check_status(H5Aread(a.get(), ftype.get(), buf.data()), ctx, fmt::format("cannot read attribute '{}'", name));
-  buf.resize(buf.find('\0') == std::string::npos ? buf.size() : buf.find('\0'));
+  std::string buf(H5Tget_size(file_type), '\0');
+  check_status(read(file_type, static_cast<void*>(buf.data())), ctx, fmt::format("cannot read {}", what));
+  buf.resize(std::min(buf.size(), buf.find('\0')));
   return buf;
+}
+
+}  // namespace
+
+std::string read_attr_string(hid_t obj, const char* name, const std::string& ctx) {
+  Handle a = open_attr(obj, name, ctx);
+  Handle ftype(H5Aget_type(a.get()));
+  return read_string(ftype.get(), ctx, fmt::format("attribute '{}'", name),
+                     [&](hid_t mt, void* buf) { return H5Aread(a.get(), mt, buf); });
 }
 
 std::string read_string_dataset(hid_t obj, const char* name, const std::string& ctx) {
   Handle d(check(H5Dopen2(obj, name, H5P_DEFAULT), ctx, fmt::format("missing dataset {}", name)));
   Handle ftype(H5Dget_type(d.get()));
-  if (H5Tget_class(ftype.get()) != H5T_STRING) throw Error(fmt::format("{}: {} is not a string", ctx, name));
-  if (H5Tis_variable_str(ftype.get()) > 0) {
-    char* s = nullptr;
-    Handle mt(H5Tcopy(H5T_C_S1));
-    H5Tset_size(mt.get(), H5T_VARIABLE);
-    check_status(H5Dread(d.get(), mt.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &s), ctx, fmt::format("cannot read {}", name));
-    std::string out = s ? s : "";
-    H5free_memory(s);
-    return out;
-  }
-  std::string buf(H5Tget_size(ftype.get()), '\0');
-  check_status(H5Dread(d.get(), ftype.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()), ctx,
-               fmt::format("cannot read {}", name));
-  buf.resize(buf.find('\0') == std::string::npos ? buf.size() : buf.find('\0'));
-  return buf;
+  return read_string(ftype.get(), ctx, name,
+                     [&](hid_t mt, void* buf) { return H5Dread(d.get(), mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf); });
 }
 
 std::vector<hsize_t> dataset_dims(hid_t dset, const std::string& ctx) {

@@ -183,4 +183,24 @@ TEST_F(Cli, SceneAndFileErrorsAreClear) {
   EXPECT_NE(r.output.find("not a hopperflow run file"), std::string::npos) << r.output;
 }
 
+TEST_F(Cli, ReproduceRunsTheSweepAndSkipsFinishedRuns) {
+  fs::path scene = write_scene("tiny.toml", tiny_scene(5.0));
+  fs::path out = dir_ / "sweep";
+  std::string args = fmt::format("reproduce --scene {} --openings 2.5,3 --duration 2 --quiet -o {}", scene.string(),
+                                 out.string());
+  Result first = sh(args);
+  ASSERT_EQ(first.status, 0) << first.output;
+  for (const char* name : {"A2.5_seed1.h5", "A3_seed1.h5"}) {
+    io::RunReader r(out / "runs" / name);
+    EXPECT_TRUE(r.status().complete);
+    EXPECT_EQ(r.frame_count(), 40);  // --duration 2 at tau 0.05
+    EXPECT_DOUBLE_EQ(r.scene().discard, 1.0);
+  }
+  EXPECT_DOUBLE_EQ(io::RunReader(out / "runs" / "A2.5_seed1.h5").scene().opening, 2.5);
+  Result second = sh(args);
+  ASSERT_EQ(second.status, 0) << second.output;
+  EXPECT_NE(second.output.find("A3_seed1.h5 is complete, skipping"), std::string::npos) << second.output;
+  EXPECT_EQ(second.output.find("hopper run "), std::string::npos) << second.output;
+}
+
 }  // namespace
