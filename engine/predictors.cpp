@@ -4,23 +4,6 @@
 
 namespace hopperflow::engine {
 
-double first_downward_crossing(double h0, double v, double a) {
-  if (h0 <= 0.0) {
-    // Touching or overlapping by round-off.
-    if (v < 0.0) return 0.0;                 // moving in: contact now
-    if (v == 0.0) return a < 0.0 ? 0.0 : kNever;
-    if (a >= 0.0) return kNever;             // moving away for good
-    const double disc = v * v - 2.0 * a * h0;  // <= v^2 since a < 0, h0 <= 0
-    if (disc < 0.0) return -v / a;           // apex inside the overlap: turns back there
-    return (v + std::sqrt(disc)) / (-a);     // rises, comes back: the larger root
-  }
-  const double disc = v * v - 2.0 * a * h0;
-  if (disc < 0.0) return kNever;  // only for a > 0: turns around before reaching 0
-  if (v < 0.0) return 2.0 * h0 / (-v + std::sqrt(disc));  // smaller root, no cancellation
-  if (a >= 0.0) return kNever;                            // moving away, pushed away
-  return (v + std::sqrt(disc)) / (-a);                    // goes up, falls back
-}
-
 namespace {
 
 constexpr int kMaxDegree = 4;

@@ -19,7 +19,22 @@ inline constexpr double kNever = std::numeric_limits<double>::infinity();
 // already decreasing, else the time at which it starts decreasing again.
 //
 //   first_downward_crossing(1.0, 0.0, -2.0)   // -> 1.0 (free fall from height 1, g = 2)
-double first_downward_crossing(double h0, double v, double a);
+inline double first_downward_crossing(double h0, double v, double a) {
+  if (h0 <= 0.0) {
+    // Touching or overlapping by round-off.
+    if (v < 0.0) return 0.0;                 // moving in: contact now
+    if (v == 0.0) return a < 0.0 ? 0.0 : kNever;
+    if (a >= 0.0) return kNever;             // moving away for good
+    const double disc = v * v - 2.0 * a * h0;  // <= v^2 since a < 0, h0 <= 0
+    if (disc < 0.0) return -v / a;           // apex inside the overlap: turns back there
+    return (v + __builtin_sqrt(disc)) / (-a);     // rises, comes back: the larger root
+  }
+  const double disc = v * v - 2.0 * a * h0;
+  if (disc < 0.0) return kNever;  // only for a > 0: turns around before reaching 0
+  if (v < 0.0) return 2.0 * h0 / (-v + __builtin_sqrt(disc));  // smaller root, no cancellation
+  if (a >= 0.0) return kNever;                            // moving away, pushed away
+  return (v + __builtin_sqrt(disc)) / (-a);                    // goes up, falls back
+}
 
 // Time until two disks at relative position dr = r_j - r_i, relative velocity
 // dv = v_j - v_i (equal accelerations cancel) reach centre distance sigma.

@@ -29,6 +29,7 @@
 #include "engine/collision_rules.h"
 #include "engine/event_queue.h"
 #include "engine/initial_state.h"
+#include "engine/pair_counter.h"
 #include "engine/predictors.h"
 #include "engine/rng.h"
 
@@ -50,6 +51,14 @@ static_assert(sizeof(Disk) == 64);
 enum class Kind : std::uint8_t { None, Disk, Cell, Wall, Corner, Outlet, Reinsert };
 enum WallId : std::uint8_t { kLeft, kRight, kFloor, kLid };
 enum CellDir : std::uint8_t { kXLo, kXHi, kYLo, kYHi };
+
+// The cells a disk in a given cell can touch, with the periodic image shift
+// (in box lengths) to add to positions read from each.
+struct CellNeighbours {
+  std::int32_t cell[9];
+  std::int32_t n = 0;
+  double sx[9], sy[9];  // image shift in box units (0 or +-width/height)
+};
 
 struct Event {
   std::uint32_t partner = 0;
@@ -99,15 +108,15 @@ class SimulationImpl {
     const double dt = t - d.t;
     return {d.vx + gx_ * dt, d.vy + gy_ * dt};
   }
+  // Into [0, L) along a periodic direction; positions are never more than
+  // one period outside, so one conditional shift suffices.
   double wrap_x(double x) const {
     if (!px_) return x;
-    x = std::fmod(x, width_);
-    return x < 0 ? x + width_ : x;
+    return x >= width_ ? x - width_ : (x < 0 ? x + width_ : x);
   }
   double wrap_y(double y) const {
     if (!py_) return y;
-    y = std::fmod(y, height_);
-    return y < 0 ? y + height_ : y;
+    return y >= height_ ? y - height_ : (y < 0 ? y + height_ : y);
   }
   Vec2 min_image(Vec2 d) const {
     if (px_) {
@@ -126,7 +135,10 @@ class SimulationImpl {
   }
 
   // --- events
-  void predict(std::uint32_t i);
+  void predict(std::uint32_t i) { gravity_ ? predict_impl<true>(i) : predict_impl<false>(i); }
+  // kGravity = false drops the g terms (bit-identical: they are exact zeros).
+  template <bool kGravity>
+  void predict_impl(std::uint32_t i);
   void schedule_tick();
   void do_disk_disk(std::uint32_t i, std::uint32_t j);
   void do_cell(std::uint32_t i, std::uint8_t dir);
@@ -141,7 +153,7 @@ class SimulationImpl {
 
   // scene constants
   double width_, height_, gx_, gy_;
-  bool px_, py_, lid_, hopper_;
+  bool px_, py_, lid_, hopper_, gravity_;
   double open_lo_ = 0, open_hi_ = 0;  // centre x range of the outlet
   Vec2 corner_[2];
   int corner_col_[2] = {-10, -10};
@@ -154,6 +166,7 @@ class SimulationImpl {
   EventQueue queue_;
   std::uint32_t tick_key_;
   CellGrid grid_;
+  std::vector<CellNeighbours> neighbours_;
   Rng rng_;
 
   // cumulative counters
@@ -165,7 +178,7 @@ class SimulationImpl {
   std::int64_t window_index_ = 0;
   double window_start_ = 0.0;
   bool pairs_frame_ = false;
-  std::vector<std::uint64_t> pair_log_;
+  PairCounter pairs_;
   double whole_stress_[4] = {0, 0, 0, 0};
   std::uint64_t window_collisions_ = 0;
   double ke_start_ = 0, pe_start_ = 0;
@@ -183,6 +196,7 @@ SimulationImpl::SimulationImpl(const SceneDesc& scene)
   gy_ = s.gravity.y;
   px_ = s.periodic_x;
   py_ = s.periodic_y;
+  gravity_ = gx_ != 0.0 || gy_ != 0.0;
   lid_ = s.lid && !py_;
   hopper_ = !py_ && s.base == BaseKind::Hopper && s.opening > 0;
   tau_ = s.tau;
@@ -218,6 +232,29 @@ SimulationImpl::SimulationImpl(const SceneDesc& scene)
   if ((px_ && grid_.nx() < 3) || (py_ && grid_.ny() < 3))
     throw Error(fmt::format("a periodic box must be at least 3 largest diameters wide ({:g} x {:g}, diameter {:g})",
                             width_, height_, dmax));
+  neighbours_.resize(grid_.cells());
+  for (int c = 0; c < grid_.cells(); ++c) {
+    CellNeighbours& nb = neighbours_[c];
+    for (int oy = -1; oy <= 1; ++oy)
+      for (int ox = -1; ox <= 1; ++ox) {
+        int cx = grid_.ix(c) + ox, cy = grid_.iy(c) + oy;
+        int sx = 0, sy = 0;
+        if (cx < 0 || cx >= grid_.nx()) {
+          if (!px_) continue;
+          sx = cx < 0 ? -1 : 1;
+          cx -= sx * grid_.nx();
+        }
+        if (cy < 0 || cy >= grid_.ny()) {
+          if (!py_) continue;
+          sy = cy < 0 ? -1 : 1;
+          cy -= sy * grid_.ny();
+        }
+        nb.cell[nb.n] = cy * grid_.nx() + cx;
+        nb.sx[nb.n] = sx * width_;
+        nb.sy[nb.n] = sy * height_;
+        ++nb.n;
+      }
+  }
   if (hopper_) {
     corner_[0] = {open_lo_, 0.0};
     corner_[1] = {open_hi_, 0.0};
@@ -254,7 +291,8 @@ void SimulationImpl::schedule_tick() {
   queue_.update(tick_key_, t);
 }
 
-void SimulationImpl::predict(std::uint32_t i) {
+template <bool kGravity>
+void SimulationImpl::predict_impl(std::uint32_t i) {
   Disk& d = disks_[i];
   advance(d);
   double best = kNever;
@@ -295,51 +333,43 @@ void SimulationImpl::predict(std::uint32_t i) {
     if (lid_ && iy == grid_.ny() - 1) consider(first_downward_crossing(height_ - d.r - d.y, -d.vy, -gy_), Kind::Wall, kLid);
   }
 
-  // Disk–disk: the 3 x 3 cell neighbourhood.
-  const int nx = grid_.nx(), ny = grid_.ny();
-  for (int oy = -1; oy <= 1; ++oy) {
-    int cy = iy + oy;
-    double shift_y = 0.0;
-    if (cy < 0) {
-      if (!py_) continue;
-      cy += ny;
-      shift_y = -height_;
-    } else if (cy >= ny) {
-      if (!py_) continue;
-      cy -= ny;
-      shift_y = height_;
-    }
-    for (int ox = -1; ox <= 1; ++ox) {
-      int cx = ix + ox;
-      double shift_x = 0.0;
-      if (cx < 0) {
-        if (!px_) continue;
-        cx += nx;
-        shift_x = -width_;
-      } else if (cx >= nx) {
-        if (!px_) continue;
-        cx -= nx;
-        shift_x = width_;
+  // Disk–disk: the 3 x 3 cell neighbourhood (precomputed, with periodic image shifts).
+  const CellNeighbours& nb = neighbours_[d.cell];
+  for (int q = 0; q < nb.n; ++q) {
+    const int c = nb.cell[q];
+    const double shift_x = nb.sx[q], shift_y = nb.sy[q];
+    const std::uint32_t* members = grid_.begin(c);
+    const std::uint32_t count = grid_.count(c);
+    for (std::uint32_t k = 0; k < count; ++k) {
+      const std::uint32_t j = members[k];
+      if (j == i) continue;
+      const Disk& o = disks_[j];
+      const double dt = now_ - o.t;
+      double dvx, dvy, drx, dry;
+      if constexpr (kGravity) {
+        dvx = o.vx + gx_ * dt - d.vx;
+        dvy = o.vy + gy_ * dt - d.vy;
+        drx = o.x + (o.vx + 0.5 * gx_ * dt) * dt + shift_x - d.x;
+        dry = o.y + (o.vy + 0.5 * gy_ * dt) * dt + shift_y - d.y;
+      } else {
+        dvx = o.vx - d.vx;
+        dvy = o.vy - d.vy;
+        drx = o.x + o.vx * dt + shift_x - d.x;
+        dry = o.y + o.vy * dt + shift_y - d.y;
       }
-      const int c = cy * nx + cx;
-      const std::uint32_t* members = grid_.begin(c);
-      const std::uint32_t count = grid_.count(c);
-      for (std::uint32_t k = 0; k < count; ++k) {
-        const std::uint32_t j = members[k];
-        if (j == i) continue;
-        const Disk& o = disks_[j];
-        const double dt = now_ - o.t;
-        const double ojx = o.x + (o.vx + 0.5 * gx_ * dt) * dt + shift_x;
-        const double ojy = o.y + (o.vy + 0.5 * gy_ * dt) * dt + shift_y;
-        const Vec2 dr{ojx - d.x, ojy - d.y};
-        const Vec2 dv{o.vx + gx_ * dt - d.vx, o.vy + gy_ * dt - d.vy};
-        const double t = disk_disk_time(dr, dv, d.r + o.r);
-        if (t < best) {
-          best = t;
-          ev.kind = Kind::Disk;
-          ev.partner = j;
-          ev.partner_counter = o.counter;
-        }
+      const double b = drx * dvx + dry * dvy;
+      if (b >= 0.0) continue;  // receding
+      const double sigma = d.r + o.r;
+      const double c2 = drx * drx + dry * dry - sigma * sigma;
+      // The contact time is at least c2 / (-2 b): skip the sqrt and division
+      // for candidates that cannot beat the best event found so far.
+      if (c2 > best * (-2.0 * b)) continue;
+      const double t = disk_disk_time({drx, dry}, {dvx, dvy}, sigma);
+      if (t < best) {
+        best = t;
+        ev.kind = Kind::Disk;
+        ev.partner = j;
+        ev.partner_counter = o.counter;
       }
     }
   }
@@ -347,7 +377,7 @@ void SimulationImpl::predict(std::uint32_t i) {
   // Opening corners: quartic, only on the window up to the earliest event so far.
   if (hopper_ && iy == 0) {
     for (int c = 0; c < 2; ++c) {
-      if (std::abs(ix - corner_col_[c]) > 1 && !(px_ && std::abs(ix - corner_col_[c]) == nx - 1)) continue;
+      if (std::abs(ix - corner_col_[c]) > 1 && !(px_ && std::abs(ix - corner_col_[c]) == grid_.nx() - 1)) continue;
       Vec2 rel = min_image(Vec2{d.x, d.y} - corner_[c]);
       const double window = std::min(best, 1e6);
       consider(corner_time(rel, {d.vx, d.vy}, {gx_, gy_}, d.r, window), Kind::Corner, static_cast<std::uint8_t>(c));
@@ -398,7 +428,7 @@ void SimulationImpl::do_disk_disk(std::uint32_t i, std::uint32_t j) {
   whole_stress_[1] += sxy;
   whole_stress_[2] += syx;
   whole_stress_[3] += syy;
-  if (pairs_frame_) pair_log_.push_back(static_cast<std::uint64_t>(std::min(i, j)) << 32 | std::max(i, j));
+  if (pairs_frame_) pairs_.add(i, j);
   predict(i);
   predict(j);
 }
@@ -594,7 +624,7 @@ void SimulationImpl::start_window() {
   ke_start_ = ke;
   pe_start_ = pe;
   pairs_frame_ = scene_.pairs_every > 0 && window_index_ % scene_.pairs_every == 0;
-  pair_log_.clear();
+  pairs_.clear();
   window_collisions_ = 0;
   for (double& s : whole_stress_) s = 0.0;
 }
@@ -616,17 +646,7 @@ void SimulationImpl::finish_frame() {
       f.syy[b] *= norm_;
     }
   frame_.pairs.clear();
-  if (pairs_frame_) {
-    std::sort(pair_log_.begin(), pair_log_.end());
-    for (std::size_t k = 0; k < pair_log_.size();) {
-      std::size_t e = k;
-      while (e < pair_log_.size() && pair_log_[e] == pair_log_[k]) ++e;
-      frame_.pairs.push_back({static_cast<std::uint32_t>(pair_log_[k] >> 32),
-                              static_cast<std::uint32_t>(pair_log_[k] & 0xFFFFFFFFu),
-                              static_cast<std::uint32_t>(e - k)});
-      k = e;
-    }
-  }
+  if (pairs_frame_) pairs_.sorted(frame_.pairs);
   Diagnostics& dg = frame_.diag;
   dg.kinetic_energy = ke_start_;
   dg.potential_energy = pe_start_;
@@ -820,10 +840,11 @@ Diagnostics SimulationImpl::diagnostics() const {
 
 std::size_t SimulationImpl::bytes() const {
   return disks_.capacity() * sizeof(Disk) + events_.capacity() * sizeof(Event) +
+         neighbours_.capacity() * sizeof(CellNeighbours) +
          queue_.size() * (sizeof(double) + 2 * sizeof(std::uint32_t)) + grid_.bytes() +
          radius_.capacity() * sizeof(double) + species_.capacity() * sizeof(int) +
          frame_.position.capacity() * 2 * sizeof(Vec2) + frame_.collisions.capacity() * sizeof(std::uint32_t) +
-         pair_log_.capacity() * sizeof(std::uint64_t) + frame_.pairs.capacity() * sizeof(PairCount);
+         pairs_.bytes() + frame_.pairs.capacity() * sizeof(PairCount);
 }
 
 // --- Simulation (pimpl)
