@@ -7,9 +7,7 @@
 
 namespace hopperflow::analysis {
 
-UnionFind::UnionFind(std::size_t n) : parent_(n), size_(n, 1) {
-  std::iota(parent_.begin(), parent_.end(), 0u);
-}
+UnionFind::UnionFind(std::size_t n) : parent_(n), size_(n, 1) { std::iota(parent_.begin(), parent_.end(), 0u); }
 
 std::uint32_t UnionFind::find(std::uint32_t a) {
   while (parent_[a] != a) {
@@ -93,8 +91,7 @@ std::optional<double> chain_stress_angle(std::span<const Vec2> points, const dou
   return std::acos(std::min(1.0, c)) * 180.0 / M_PI;
 }
 
-ChainAccumulator::ChainAccumulator(std::size_t disks, double top_fraction)
-    : member_(disks, 0), since_(disks, 0.0) {
+ChainAccumulator::ChainAccumulator(std::size_t disks, double top_fraction) : member_(disks, 0), since_(disks, 0.0) {
   stats_.top_fraction = top_fraction;
   stats_.orientation_histogram.assign(9, 0.0);
 }
@@ -108,8 +105,7 @@ void ChainAccumulator::close_runs(double until, bool all) {
   previous_.clear();
 }
 
-void ChainAccumulator::add(const ChainWindow& w, double time, std::span<const Vec2> positions,
-                           const double stress[4]) {
+void ChainAccumulator::add(const ChainWindow& w, double time, std::span<const Vec2> positions, const double stress[4]) {
   ++stats_.windows;
   if (std::isfinite(last_time_)) {
     if (!std::isfinite(spacing_)) spacing_ = time - last_time_;

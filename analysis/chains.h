@@ -28,8 +28,8 @@ class UnionFind {
 struct ChainWindow {
   std::vector<std::uint32_t> kept;                 // frequent colliders, ascending id
   std::vector<std::vector<std::uint32_t>> chains;  // components (ids ascending), largest first, then by first id
-  double stress_fraction = kNaN;     // Σ_chain pairs count·(r_i+r_j) / Σ_all pairs count·(r_i+r_j)
-  double collision_fraction = kNaN;  // Σ_chain pairs count / Σ_all pairs count
+  double stress_fraction = kNaN;                   // Σ_chain pairs count·(r_i+r_j) / Σ_all pairs count·(r_i+r_j)
+  double collision_fraction = kNaN;                // Σ_chain pairs count / Σ_all pairs count
 };
 
 // Chains of one window. `collisions[i]` = disk i's collision count, `pairs`

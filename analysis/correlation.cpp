@@ -13,9 +13,7 @@ std::vector<std::pair<Eigen::Index, Eigen::Index>> time_blocks(Eigen::Index fram
   return out;
 }
 
-Eigen::MatrixXd fluctuations(const Eigen::MatrixXd& series) {
-  return series.rowwise() - series.colwise().mean();
-}
+Eigen::MatrixXd fluctuations(const Eigen::MatrixXd& series) { return series.rowwise() - series.colwise().mean(); }
 
 namespace {
 
@@ -28,8 +26,8 @@ Eigen::Index fft_size(Eigen::Index n) {
 }  // namespace
 
 std::vector<LaggedSums> lagged_sums(const Eigen::MatrixXd& fluct,
-                                    const std::vector<std::pair<Eigen::Index, Eigen::Index>>& blocks,
-                                    int max_lag, LagMethod method) {
+                                    const std::vector<std::pair<Eigen::Index, Eigen::Index>>& blocks, int max_lag,
+                                    LagMethod method) {
   std::vector<LaggedSums> out;
   const Eigen::Index boxes = fluct.cols();
   Eigen::FFT<double> fft;
@@ -150,17 +148,19 @@ std::vector<int> all_blocks(int blocks) {
 }
 
 double replicate_std(std::span<const double> replicates) {
-  double sum = 0, sum2 = 0;
+  double sum = 0;
   std::size_t n = 0;
   for (double r : replicates)
     if (std::isfinite(r)) {
       sum += r;
-      sum2 += r * r;
       ++n;
     }
   if (n < 2 || 2 * n < replicates.size()) return kNaN;
   const double mean = sum / n;
-  return std::sqrt(std::max(0.0, (sum2 - n * mean * mean) / (n - 1)));
+  double s2 = 0;
+  for (double r : replicates)
+    if (std::isfinite(r)) s2 += (r - mean) * (r - mean);
+  return std::sqrt(s2 / (n - 1));
 }
 
 }  // namespace hopperflow::analysis

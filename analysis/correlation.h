@@ -6,13 +6,12 @@
 //
 // Everything is accumulated per contiguous time block so that a block
 // bootstrap (resample blocks with replacement, recompute) costs only sums.
+#include <Eigen/Dense>
 #include <cstdint>
 #include <optional>
 #include <span>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Dense>
 
 #include "analysis/results.h"
 
@@ -37,8 +36,8 @@ enum class LagMethod { fft, direct };
 //
 //   auto sums = lagged_sums(fluctuations(x), time_blocks(x.rows(), 10), 200, LagMethod::fft);
 std::vector<LaggedSums> lagged_sums(const Eigen::MatrixXd& fluct,
-                                    const std::vector<std::pair<Eigen::Index, Eigen::Index>>& blocks,
-                                    int max_lag, LagMethod method = LagMethod::fft);
+                                    const std::vector<std::pair<Eigen::Index, Eigen::Index>>& blocks, int max_lag,
+                                    LagMethod method = LagMethod::fft);
 
 // Eqs. (auto)/(autosum) over the blocks in `pick` (indices, repeats allowed):
 // C(k) = mean over boxes of [ΣS(k)/Σn(k)] / [ΣS(0)/Σn(0)]. Boxes with no

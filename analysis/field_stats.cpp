@@ -4,11 +4,16 @@ namespace hopperflow::analysis {
 
 int field_index(Quantity q) {
   switch (q) {
-    case Quantity::vx: return 1;
-    case Quantity::vy: return 2;
-    case Quantity::sxx: return 4;
-    case Quantity::sxy: return 5;
-    case Quantity::syy: return 7;
+    case Quantity::vx:
+      return 1;
+    case Quantity::vy:
+      return 2;
+    case Quantity::sxx:
+      return 4;
+    case Quantity::sxy:
+      return 5;
+    case Quantity::syy:
+      return 7;
   }
   return 0;
 }

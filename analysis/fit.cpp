@@ -27,8 +27,7 @@ std::vector<std::string> coefficient_names(int degree) {
 
 }  // namespace
 
-Fit fit_polynomial(std::span<const double> x, std::span<const double> y, std::span<const double> sigma,
-                   int degree) {
+Fit fit_polynomial(std::span<const double> x, std::span<const double> y, std::span<const double> sigma, int degree) {
   const bool weighted = !sigma.empty();
   std::vector<int> use;
   for (std::size_t i = 0; i < x.size() && i < y.size(); ++i) {
@@ -126,7 +125,7 @@ struct StretchedExpFunctor {
     const double lambda = std::exp(p(0)), b = beta(p);
     for (int i = 0; i < values(); ++i) {
       const double ratio = s[i] / lambda, u = std::pow(ratio, b), f = std::exp(-u);
-      J(i, 0) = f * u * b;  // ∂f/∂log λ
+      J(i, 0) = f * u * b;                                               // ∂f/∂log λ
       if (!fixed) J(i, 1) = ratio > 0 ? -f * u * std::log(ratio) : 0.0;  // ∂f/∂β
     }
     return 0;
@@ -136,16 +135,26 @@ struct StretchedExpFunctor {
 std::string_view lm_status(Eigen::LevenbergMarquardtSpace::Status st) {
   using namespace Eigen::LevenbergMarquardtSpace;
   switch (st) {
-    case RelativeReductionTooSmall: return "converged (relative reduction)";
-    case RelativeErrorTooSmall: return "converged (relative error)";
-    case RelativeErrorAndReductionTooSmall: return "converged (relative error and reduction)";
-    case ImproperInputParameters: return "improper input parameters";
-    case CosinusTooSmall: return "gradient orthogonal to residuals";
-    case TooManyFunctionEvaluation: return "too many function evaluations";
-    case FtolTooSmall: return "ftol too small";
-    case XtolTooSmall: return "xtol too small";
-    case GtolTooSmall: return "gtol too small";
-    default: return "solver stopped";
+    case RelativeReductionTooSmall:
+      return "converged (relative reduction)";
+    case RelativeErrorTooSmall:
+      return "converged (relative error)";
+    case RelativeErrorAndReductionTooSmall:
+      return "converged (relative error and reduction)";
+    case ImproperInputParameters:
+      return "improper input parameters";
+    case CosinusTooSmall:
+      return "gradient orthogonal to residuals";
+    case TooManyFunctionEvaluation:
+      return "too many function evaluations";
+    case FtolTooSmall:
+      return "ftol too small";
+    case XtolTooSmall:
+      return "xtol too small";
+    case GtolTooSmall:
+      return "gtol too small";
+    default:
+      return "solver stopped";
   }
 }
 
@@ -170,8 +179,7 @@ StretchedExpFit fit_stretched_exponential(std::span<const double> s, std::span<c
     out.beta = fixed_beta ? Value{beta, 0.0, {}} : Value{kNaN, kNaN, out.message};
     return out;
   };
-  if (out.points < nparam + 1)
-    return fail(fmt::format("{} separations > 0, need at least {}", out.points, nparam + 1));
+  if (out.points < nparam + 1) return fail(fmt::format("{} separations > 0, need at least {}", out.points, nparam + 1));
   if (!(lambda_guess > 0) || !std::isfinite(lambda_guess)) lambda_guess = xs.back();
 
   StretchedExpFunctor fn{xs, ys, beta, fixed_beta};

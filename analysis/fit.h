@@ -16,8 +16,7 @@ namespace hopperflow::analysis {
 // points than parameters). Params are named c0, c1, ...
 //
 //   auto f = fit_polynomial(x, y, {}, 1);  // f.params = {intercept, slope}
-Fit fit_polynomial(std::span<const double> x, std::span<const double> y, std::span<const double> sigma,
-                   int degree);
+Fit fit_polynomial(std::span<const double> x, std::span<const double> y, std::span<const double> sigma, int degree);
 
 // Power law y = prefactor · x^exponent fitted as a line in (log x, log y),
 // weighted by sigma/y when sigma is given. Points with x <= 0 or y <= 0 or

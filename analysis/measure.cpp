@@ -19,7 +19,7 @@ Value crossing_value(std::span<const double> x, std::span<const double> y, doubl
 
 Autocorrelation measure_autocorrelation(Quantity q, const Eigen::MatrixXd& fluct,
                                         const std::vector<std::pair<Eigen::Index, Eigen::Index>>& blocks, int max_lag,
-                                   double tau, const std::vector<std::vector<int>>& samples) {
+                                        double tau, const std::vector<std::vector<int>>& samples) {
   Autocorrelation a;
   a.quantity = q;
   const auto sums = lagged_sums(fluct, blocks, max_lag, LagMethod::fft);
@@ -48,8 +48,8 @@ double initial_lambda(std::span<const double> s, std::span<const double> C) {
 
 }  // namespace
 
-SpatialCorrelation measure_spatial(Quantity q, Axis axis, const std::vector<Eigen::MatrixXd>& gram, int cols,
-                                   int rows, double box, double beta, const std::vector<std::vector<int>>& samples) {
+SpatialCorrelation measure_spatial(Quantity q, Axis axis, const std::vector<Eigen::MatrixXd>& gram, int cols, int rows,
+                                   double box, double beta, const std::vector<std::vector<int>>& samples) {
   SpatialCorrelation sc;
   sc.quantity = q;
   sc.axis = axis;

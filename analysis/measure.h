@@ -1,9 +1,8 @@
 #pragma once
 // The measured correlation curves of one quantity with block-bootstrap
 // errors: autocorrelation + τ_0.1, spatial correlation + fits + λ_0.4 + y_1/e.
-#include <vector>
-
 #include <Eigen/Dense>
+#include <vector>
 
 #include "analysis/correlation.h"
 #include "analysis/results.h"
@@ -17,8 +16,8 @@ namespace hopperflow::analysis {
 //   auto a = measure_autocorrelation(Quantity::vy, X, time_blocks(X.rows(), 10), 200, 0.05,
 //                                    bootstrap_samples(10, 200, 1));
 Autocorrelation measure_autocorrelation(Quantity q, const Eigen::MatrixXd& fluct,
-                                        const std::vector<std::pair<Eigen::Index, Eigen::Index>>& blocks,
-                                        int max_lag, double tau, const std::vector<std::vector<int>>& samples);
+                                        const std::vector<std::pair<Eigen::Index, Eigen::Index>>& blocks, int max_lag,
+                                        double tau, const std::vector<std::vector<int>>& samples);
 
 // Spatial correlation along `axis` from per-block Gram matrices of a
 // columns x rows region with boxes of side `box`; both stretched-exponential

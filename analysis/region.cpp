@@ -10,10 +10,10 @@ namespace hopperflow::analysis {
 
 Region make_region(const FieldGrid& grid, double y0, double y1, double wall_margin, std::string_view context) {
   auto fail = [&](std::string_view what) {
-    throw Error(fmt::format("{}: analysis region y in [{:g}, {:g}] with wall margin {:g} {} (grid: {} x {} boxes "
-                            "of side {:g} over {:g} x {:g}); change --region-y / --wall-margin",
-                            context, y0, y1, wall_margin, what, grid.nx, grid.ny, grid.box, grid.width,
-                            grid.height));
+    throw Error(
+        fmt::format("{}: analysis region y in [{:g}, {:g}] with wall margin {:g} {} (grid: {} x {} boxes "
+                    "of side {:g} over {:g} x {:g}); change --region-y / --wall-margin",
+                    context, y0, y1, wall_margin, what, grid.nx, grid.ny, grid.box, grid.width, grid.height));
   };
   if (!(y1 > y0) || !std::isfinite(y0) || !std::isfinite(y1)) fail("is empty (need y0 < y1)");
   if (!(wall_margin >= 0)) fail("has a negative wall margin");

@@ -16,11 +16,10 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <optional>
 
 #include "core/field_grid.h"
 
@@ -48,9 +47,9 @@ struct Fit {
   std::vector<double> params;      // best-fit values (NaN if !converged)
   std::vector<double> errors;      // one-sigma uncertainties (bootstrap or covariance)
   bool converged = false;
-  std::string message;             // solver status / reason for failure
-  double residual = kNaN;          // sum of squared (weighted) residuals at the optimum
-  int points = 0;                  // data points used
+  std::string message;     // solver status / reason for failure
+  double residual = kNaN;  // sum of squared (weighted) residuals at the optimum
+  int points = 0;          // data points used
   Value param(std::string_view name) const {
     for (std::size_t i = 0; i < names.size(); ++i)
       if (names[i] == name) return converged ? Value{params[i], errors[i], {}} : Value{kNaN, kNaN, message};
@@ -60,8 +59,8 @@ struct Fit {
 
 // The five correlation quantities, in table order.
 enum class Quantity { vx, vy, sxx, sxy, syy };
-inline constexpr std::array<Quantity, 5> kQuantities = {Quantity::vx, Quantity::vy, Quantity::sxx,
-                                                        Quantity::sxy, Quantity::syy};
+inline constexpr std::array<Quantity, 5> kQuantities = {Quantity::vx, Quantity::vy, Quantity::sxx, Quantity::sxy,
+                                                        Quantity::syy};
 inline constexpr std::string_view name(Quantity q) {
   constexpr std::string_view n[] = {"vx", "vy", "sxx", "sxy", "syy"};
   return n[static_cast<int>(q)];
@@ -92,10 +91,10 @@ struct FieldMaps {
 // Sign convention: collisional stress is compressive-positive, so in steady
 // state -(dx_sxy + dy_syy) ≈ weight_density (minus wall support not captured).
 struct MomentumBalance {
-  Value dx_sxy;          // ∂σ_xy/∂x  [stress / d]
-  Value dx_syx;          // ∂σ_yx/∂x  (same, other index order; equal on average)
-  Value dy_syy;          // ∂σ_yy/∂y  [stress / d]
-  Value weight_density;  // ρ g with ρ = φ · (mean disk mass per disk area) [m g / d^2]
+  Value dx_sxy;                 // ∂σ_xy/∂x  [stress / d]
+  Value dx_syx;                 // ∂σ_yx/∂x  (same, other index order; equal on average)
+  Value dy_syy;                 // ∂σ_yy/∂y  [stress / d]
+  Value weight_density;         // ρ g with ρ = φ · (mean disk mass per disk area) [m g / d^2]
   double mass_per_area = kNaN;  // mean disk mass / mean disk area [m / d^2]
   double phi = kNaN;            // mean area fraction in the region
 };
@@ -141,47 +140,50 @@ struct SpatialCorrelation {
 
 // Chains of frequent colliders (paper §II, refs ally_epl04/ally_pre).
 struct ChainStats {
-  std::int64_t windows = 0;             // windows analysed (frames with stored pairs)
+  std::int64_t windows = 0;                 // windows analysed (frames with stored pairs)
   std::int64_t windows_with_positions = 0;  // of those, with stored positions (orientation)
   double top_fraction = 0.1;
-  std::vector<std::int64_t> size_histogram;  // size_histogram[s] = number of chains of s disks (s>=1), summed over windows
-  double mean_size = kNaN;                   // mean over chains of size >= 2
-  Value largest;                             // mean over windows of the largest chain size (error: std err)
-  std::int64_t largest_ever = 0;             // largest chain seen in any window
-  Value stress_fraction;   // fraction of the collisional stress trace carried by chain pairs (see README)
-  Value collision_fraction;  // fraction of all disk–disk collisions that are between chain pairs
-  Value orientation_deg;   // mean angle between chain axis and the compressive principal axis of the
-                           // window's system stress [deg]; 45 = random, 0 = aligned
+  std::vector<std::int64_t>
+      size_histogram;             // size_histogram[s] = number of chains of s disks (s>=1), summed over windows
+  double mean_size = kNaN;        // mean over chains of size >= 2
+  Value largest;                  // mean over windows of the largest chain size (error: std err)
+  std::int64_t largest_ever = 0;  // largest chain seen in any window
+  Value stress_fraction;          // fraction of the collisional stress trace carried by chain pairs (see README)
+  Value collision_fraction;       // fraction of all disk–disk collisions that are between chain pairs
+  Value orientation_deg;          // mean angle between chain axis and the compressive principal axis of the
+                                  // window's system stress [deg]; 45 = random, 0 = aligned
   std::vector<double> orientation_histogram;  // normalised, 9 bins of 10 deg on [0, 90]
-  Value overlap;           // mean Jaccard overlap of chain membership between consecutive windows
-  Value lifetime;          // mean length of uninterrupted chain membership of a disk [time]
+  Value overlap;                              // mean Jaccard overlap of chain membership between consecutive windows
+  Value lifetime;                             // mean length of uninterrupted chain membership of a disk [time]
 };
 
 // Everything measured on one run.
 struct RunAnalysis {
-  std::string path;        // run file
+  std::string path;  // run file
   std::string scene_name;
-  double opening = kNaN;   // scene hopper.opening A [d]
+  double opening = kNaN;  // scene hopper.opening A [d]
   std::uint64_t seed = 0;
-  double tau = kNaN;       // frame window [time]
+  double tau = kNaN;                    // frame window [time]
   double t_begin = kNaN, t_end = kNaN;  // analysed time span (after discard) [time]
   std::int64_t frames = 0;              // frames analysed
   Region region;
 
   FieldMaps fields;
-  Value v_flow;            // flow speed = -(box mean of time-averaged v_y over region boxes) [d/time], > 0 downwards
-  Value flux;              // outlet exits per unit time [1/time]
+  Value v_flow;  // flow speed = -(box mean of time-averaged v_y over region boxes) [d/time], > 0 downwards
+  Value flux;    // outlet exits per unit time [1/time]
   MomentumBalance momentum;
   std::vector<Autocorrelation> autocorrelation;  // one per kQuantities, in that order
   std::vector<SpatialCorrelation> spatial;       // for each axis (y, then x), one per kQuantities
   ChainStats chains;
 
   const Autocorrelation* autocorr(Quantity q) const {
-    for (const auto& a : autocorrelation) if (a.quantity == q) return &a;
+    for (const auto& a : autocorrelation)
+      if (a.quantity == q) return &a;
     return nullptr;
   }
   const SpatialCorrelation* space(Quantity q, Axis axis) const {
-    for (const auto& s : spatial) if (s.quantity == q && s.axis == axis) return &s;
+    for (const auto& s : spatial)
+      if (s.quantity == q && s.axis == axis) return &s;
     return nullptr;
   }
 };
@@ -193,11 +195,11 @@ struct EnsemblePoint {
   double opening = kNaN;
   std::vector<std::size_t> members;  // indices into SweepAnalysis::runs
   Value v_flow, flux;
-  Value inv_v_flow;                          // 1 / v_flow [time/d]
-  std::array<Value, 5> tau_01;               // per kQuantities
-  std::array<Value, 5> lambda_y;             // fixed-β λ along y per kQuantities
-  std::array<Value, 5> lambda_04_y;          // λ_0.4 along y per kQuantities
-  Value y_s;                                 // scaling length of the v_y correlation along y [d]
+  Value inv_v_flow;                  // 1 / v_flow [time/d]
+  std::array<Value, 5> tau_01;       // per kQuantities
+  std::array<Value, 5> lambda_y;     // fixed-β λ along y per kQuantities
+  std::array<Value, 5> lambda_04_y;  // λ_0.4 along y per kQuantities
+  Value y_s;                         // scaling length of the v_y correlation along y [d]
   Value dx_sxy, dy_syy, weight_density;
 };
 
@@ -215,13 +217,13 @@ struct QuadraticFit {
 };
 
 struct SweepAnalysis {
-  std::vector<RunAnalysis> runs;          // sorted by opening, then seed
-  std::vector<EnsemblePoint> ensembles;   // one per distinct opening, ascending
-  Fit v_flow_linear;                      // v_flow = c0 + c1 A, params {"c0", "c1"}
-  Value A0;                               // -c0 / c1: opening where v_flow extrapolates to 0 [d]
-  std::vector<QuadraticFit> tau_vs_inv_v; // per kQuantities
-  std::vector<PowerLawFit> power_laws;    // lambda_vy, lambda_syy, tau_sxy vs A - A0
-  std::vector<std::string> warnings;      // e.g. ensemble members differing in more than the seed
+  std::vector<RunAnalysis> runs;           // sorted by opening, then seed
+  std::vector<EnsemblePoint> ensembles;    // one per distinct opening, ascending
+  Fit v_flow_linear;                       // v_flow = c0 + c1 A, params {"c0", "c1"}
+  Value A0;                                // -c0 / c1: opening where v_flow extrapolates to 0 [d]
+  std::vector<QuadraticFit> tau_vs_inv_v;  // per kQuantities
+  std::vector<PowerLawFit> power_laws;     // lambda_vy, lambda_syy, tau_sxy vs A - A0
+  std::vector<std::string> warnings;       // e.g. ensemble members differing in more than the seed
 };
 
 // Settings of the analysis. Unset optionals take the run's own scene values
@@ -230,12 +232,12 @@ struct AnalysisOptions {
   std::optional<double> region_y0, region_y1;  // analysis region in y [d]
   std::optional<double> wall_margin;           // width excluded at each side wall [d]
   std::optional<double> discard;               // transient dropped before analysis [time]
-  double max_lag = 10.0;          // largest autocorrelation lag [time]
-  bool max_lag_auto = true;       // lower max_lag to half a block when the run is short (false: fail instead)
-  double beta = 0.55;             // fixed stretched-exponential exponent
-  double top_fraction = 0.1;      // fraction of disks kept as frequent colliders
-  int blocks = 10;                // contiguous time blocks (block averages, bootstrap)
-  int bootstrap = 200;            // bootstrap resamples of the blocks
+  double max_lag = 10.0;                       // largest autocorrelation lag [time]
+  bool max_lag_auto = true;              // lower max_lag to half a block when the run is short (false: fail instead)
+  double beta = 0.55;                    // fixed stretched-exponential exponent
+  double top_fraction = 0.1;             // fraction of disks kept as frequent colliders
+  int blocks = 10;                       // contiguous time blocks (block averages, bootstrap)
+  int bootstrap = 200;                   // bootstrap resamples of the blocks
   std::uint64_t bootstrap_seed = 12345;  // deterministic resampling
   std::int64_t chain_windows = 4000;     // at most this many windows (after discard) for chains
   std::int64_t chunk_frames = 512;       // frames read per chunk (memory bound)

@@ -25,11 +25,11 @@ using Blocks = std::vector<std::pair<Eigen::Index, Eigen::Index>>;
 struct StreamedFields {
   std::array<Eigen::MatrixXd, 5> series;  // [quantity] frames x region boxes
   FieldMaps maps;
-  std::vector<FieldMaps> block_maps;      // per time block (momentum-balance errors)
+  std::vector<FieldMaps> block_maps;  // per time block (momentum-balance errors)
 };
 
-StreamedFields stream_fields(const io::RunReader& run, const Region& region, std::int64_t f0,
-                             std::int64_t used, const Blocks& blocks, std::int64_t chunk) {
+StreamedFields stream_fields(const io::RunReader& run, const Region& region, std::int64_t f0, std::int64_t used,
+                             const Blocks& blocks, std::int64_t chunk) {
   const FieldGrid& grid = run.grid();
   const std::size_t cells = grid.size();
   StreamedFields out;
@@ -106,28 +106,28 @@ RunAnalysis analyze_run(const io::RunReader& run, const AnalysisOptions& opt) {
   if (nframes <= 0 || times.empty()) throw Error(fmt::format("{}: the run holds no complete frames", file));
   const double discard = opt.discard.value_or(scene.discard);
   const double t_end = times.back() + out.tau;
-  const auto f0 = static_cast<std::int64_t>(
-      std::lower_bound(times.begin(), times.end(), discard - 1e-6 * out.tau) - times.begin());
+  const auto f0 =
+      static_cast<std::int64_t>(std::lower_bound(times.begin(), times.end(), discard - 1e-6 * out.tau) - times.begin());
   if (f0 >= nframes)
-    throw Error(fmt::format("{}: the run covers t = {:g}..{:g} ({} frames), but the first {:g} time units are "
-                            "discarded as transient{}",
-                            file, times.front(), t_end, nframes, discard,
-                            opt.discard ? "" : " (the scene's analysis.discard); pass a smaller --discard"));
+    throw Error(
+        fmt::format("{}: the run covers t = {:g}..{:g} ({} frames), but the first {:g} time units are "
+                    "discarded as transient{}",
+                    file, times.front(), t_end, nframes, discard,
+                    opt.discard ? "" : " (the scene's analysis.discard); pass a smaller --discard"));
   const std::int64_t used = nframes - f0;
   if (opt.blocks < 2) throw Error(fmt::format("{}: --blocks must be at least 2 (got {})", file, opt.blocks));
   int max_lag = std::max(1, static_cast<int>(std::lround(opt.max_lag / out.tau)));
   if (opt.max_lag_auto) max_lag = std::max<std::int64_t>(1, std::min<std::int64_t>(max_lag, used / opt.blocks / 2));
   const std::int64_t need = static_cast<std::int64_t>(opt.blocks) * 2 * max_lag;
   if (used < need)
-    throw Error(fmt::format("{}: {} frames ({:g} time units) remain after discarding {:g}, but a max lag of {:g} "
-                            "with {} blocks needs at least {} frames ({:g} time units: every block must span twice "
-                            "the max lag); lower --max-lag, --blocks or --discard",
-                            file, used, used * out.tau, discard, max_lag * out.tau, opt.blocks, need,
-                            need * out.tau));
+    throw Error(
+        fmt::format("{}: {} frames ({:g} time units) remain after discarding {:g}, but a max lag of {:g} "
+                    "with {} blocks needs at least {} frames ({:g} time units: every block must span twice "
+                    "the max lag); lower --max-lag, --blocks or --discard",
+                    file, used, used * out.tau, discard, max_lag * out.tau, opt.blocks, need, need * out.tau));
 
-  out.region = make_region(run.grid(), opt.region_y0.value_or(scene.region_y0),
-                           opt.region_y1.value_or(scene.region_y1), opt.wall_margin.value_or(scene.wall_margin),
-                           file);
+  out.region = make_region(run.grid(), opt.region_y0.value_or(scene.region_y0), opt.region_y1.value_or(scene.region_y1),
+                           opt.wall_margin.value_or(scene.wall_margin), file);
   out.t_begin = times[f0];
   out.t_end = t_end;
   out.frames = used;
@@ -181,8 +181,10 @@ RunAnalysis analyze_run(const io::RunReader& run, const AnalysisOptions& opt) {
     X.rowwise() -= X.colwise().mean();
     out.autocorrelation.push_back(measure_autocorrelation(kQuantities[q], X, blocks, max_lag, out.tau, samples));
     const auto gram = block_gram(X, blocks);
-    along_y.push_back(measure_spatial(kQuantities[q], Axis::y, gram, out.region.columns(), out.region.rows(), run.grid().box, opt.beta, samples));
-    along_x.push_back(measure_spatial(kQuantities[q], Axis::x, gram, out.region.columns(), out.region.rows(), run.grid().box, opt.beta, samples));
+    along_y.push_back(measure_spatial(kQuantities[q], Axis::y, gram, out.region.columns(), out.region.rows(),
+                                      run.grid().box, opt.beta, samples));
+    along_x.push_back(measure_spatial(kQuantities[q], Axis::x, gram, out.region.columns(), out.region.rows(),
+                                      run.grid().box, opt.beta, samples));
     X.resize(0, 0);  // release the series as soon as it is used
   }
   out.spatial = std::move(along_y);

@@ -17,8 +17,10 @@ Value ensemble_value(const std::vector<Value>& v) {
   std::vector<double> ok;
   std::string note;
   for (const auto& x : v) {
-    if (x.available()) ok.push_back(x.value);
-    else if (note.empty()) note = x.note;
+    if (x.available())
+      ok.push_back(x.value);
+    else if (note.empty())
+      note = x.note;
   }
   if (ok.empty()) return {kNaN, kNaN, note.empty() ? "not available" : note};
   double m = 0;
@@ -56,7 +58,9 @@ struct Series {
     sigma.push_back(yv.error);
     if (!(yv.error > 0)) all_sigma = false;
   }
-  std::span<const double> weights() const { return all_sigma ? std::span<const double>(sigma) : std::span<const double>(); }
+  std::span<const double> weights() const {
+    return all_sigma ? std::span<const double>(sigma) : std::span<const double>();
+  }
 };
 
 }  // namespace
@@ -80,9 +84,10 @@ SweepAnalysis analyze_sweep(std::vector<RunAnalysis> runs) {
         sw.warnings.push_back(fmt::format("{} and {} have the same opening {:g} and seed {}: the same run twice?",
                                           R[j].path, R[i].path, R[i].opening, R[i].seed));
       if (R[j].scene_name != R[i].scene_name || R[j].tau != R[i].tau)
-        sw.warnings.push_back(fmt::format("{} and {} are averaged as one ensemble (opening {:g}) but differ in "
-                                          "scene name or tau",
-                                          R[j].path, R[i].path, R[i].opening));
+        sw.warnings.push_back(
+            fmt::format("{} and {} are averaged as one ensemble (opening {:g}) but differ in "
+                        "scene name or tau",
+                        R[j].path, R[i].path, R[i].opening));
     }
     e.members.push_back(i);
   }
@@ -115,9 +120,9 @@ SweepAnalysis analyze_sweep(std::vector<RunAnalysis> runs) {
     e.weight_density = over_members(R, e.members, [](const RunAnalysis& r) { return r.momentum.weight_density; });
   }
 
-  // v_flow = c0 + c1 A; A0 = -c0/c1 with the covariance-free propagation of
-  // both errors (c0, c1 are correlated; the line is refitted about the mean
-  // A so that the correlation vanishes — see README).
+  // v_flow = c0 + c1 A and A0 = -c0/c1. The error of A0 comes from the same
+  // line fitted about the mean opening, where intercept and slope are
+  // uncorrelated, so plain propagation is exact to first order.
   Series v;
   for (const auto& e : sw.ensembles) v.add(e.opening, e.v_flow);
   {

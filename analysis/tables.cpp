@@ -66,43 +66,60 @@ json fit_json(const Fit& f) {
 }
 
 json stretched_json(const StretchedExpFit& f) {
-  return {{"converged", f.converged}, {"message", f.message}, {"beta_fixed", f.beta_fixed},
+  return {{"converged", f.converged},       {"message", f.message},       {"beta_fixed", f.beta_fixed},
           {"lambda", value_json(f.lambda)}, {"beta", value_json(f.beta)}, {"points", f.points},
           {"residual", number(f.residual)}};
 }
 
 json run_json(const RunAnalysis& r) {
-  json j{{"file", r.path}, {"scene", r.scene_name}, {"opening", r.opening}, {"seed", r.seed}, {"tau", r.tau},
-         {"t_begin", r.t_begin}, {"t_end", r.t_end}, {"frames", r.frames},
-         {"region", {{"y0", r.region.y0}, {"y1", r.region.y1}, {"wall_margin", r.region.wall_margin},
-                     {"ix", {r.region.ix0, r.region.ix1}}, {"iy", {r.region.iy0, r.region.iy1}}}},
-         {"v_flow", value_json(r.v_flow)}, {"flux", value_json(r.flux)}};
+  json j{{"file", r.path},
+         {"scene", r.scene_name},
+         {"opening", r.opening},
+         {"seed", r.seed},
+         {"tau", r.tau},
+         {"t_begin", r.t_begin},
+         {"t_end", r.t_end},
+         {"frames", r.frames},
+         {"region",
+          {{"y0", r.region.y0},
+           {"y1", r.region.y1},
+           {"wall_margin", r.region.wall_margin},
+           {"ix", {r.region.ix0, r.region.ix1}},
+           {"iy", {r.region.iy0, r.region.iy1}}}},
+         {"v_flow", value_json(r.v_flow)},
+         {"flux", value_json(r.flux)}};
   const auto& m = r.momentum;
   j["momentum_balance"] = {{"dx_sxy", value_json(m.dx_sxy)}, {"dx_syx", value_json(m.dx_syx)},
                            {"dy_syy", value_json(m.dy_syy)}, {"weight_density", value_json(m.weight_density)},
-                           {"phi", number(m.phi)}, {"mass_per_area", number(m.mass_per_area)}};
+                           {"phi", number(m.phi)},           {"mass_per_area", number(m.mass_per_area)}};
   for (const auto& a : r.autocorrelation) j["tau_01"][std::string(name(a.quantity))] = value_json(a.tau_01);
   for (const auto& s : r.spatial) {
     json& e = j["spatial"][std::string(name(s.axis))][std::string(name(s.quantity))];
-    e = {{"fixed_beta", stretched_json(s.fixed_beta)}, {"free_beta", stretched_json(s.free_beta)},
-         {"lambda_04", value_json(s.lambda_04)}, {"length_1e", value_json(s.y_1e)}};
+    e = {{"fixed_beta", stretched_json(s.fixed_beta)},
+         {"free_beta", stretched_json(s.free_beta)},
+         {"lambda_04", value_json(s.lambda_04)},
+         {"length_1e", value_json(s.y_1e)}};
   }
   const auto& c = r.chains;
-  j["chains"] = {{"windows", c.windows}, {"windows_with_positions", c.windows_with_positions},
-                 {"top_fraction", c.top_fraction}, {"mean_size", number(c.mean_size)},
-                 {"largest", value_json(c.largest)}, {"largest_ever", c.largest_ever},
+  j["chains"] = {{"windows", c.windows},
+                 {"windows_with_positions", c.windows_with_positions},
+                 {"top_fraction", c.top_fraction},
+                 {"mean_size", number(c.mean_size)},
+                 {"largest", value_json(c.largest)},
+                 {"largest_ever", c.largest_ever},
                  {"stress_fraction", value_json(c.stress_fraction)},
                  {"collision_fraction", value_json(c.collision_fraction)},
-                 {"orientation_deg", value_json(c.orientation_deg)}, {"overlap", value_json(c.overlap)},
+                 {"orientation_deg", value_json(c.orientation_deg)},
+                 {"overlap", value_json(c.overlap)},
                  {"lifetime", value_json(c.lifetime)}};
   return j;
 }
 
 json ensemble_json(const EnsemblePoint& e, const std::vector<RunAnalysis>& runs) {
-  json j{{"opening", e.opening}, {"v_flow", value_json(e.v_flow)}, {"flux", value_json(e.flux)},
-         {"inv_v_flow", value_json(e.inv_v_flow)}, {"y_s", value_json(e.y_s)},
-         {"dx_sxy", value_json(e.dx_sxy)}, {"dy_syy", value_json(e.dy_syy)},
-         {"weight_density", value_json(e.weight_density)}};
+  json j{{"opening", e.opening},           {"v_flow", value_json(e.v_flow)},
+         {"flux", value_json(e.flux)},     {"inv_v_flow", value_json(e.inv_v_flow)},
+         {"y_s", value_json(e.y_s)},       {"dx_sxy", value_json(e.dx_sxy)},
+         {"dy_syy", value_json(e.dy_syy)}, {"weight_density", value_json(e.weight_density)}};
   for (auto i : e.members) j["members"].push_back(runs[i].path);
   for (std::size_t q = 0; q < kQuantities.size(); ++q) {
     const std::string n(name(kQuantities[q]));
@@ -119,13 +136,22 @@ json summary_json(const SweepAnalysis& sw, const AnalysisOptions& o,
                   const std::vector<std::pair<std::string, std::string>>& failed) {
   auto opt = [](const std::optional<double>& v) { return v ? json(*v) : json("from each run's scene"); };
   json j;
-  j["options"] = {{"region_y0", opt(o.region_y0)}, {"region_y1", opt(o.region_y1)},
-                  {"wall_margin", opt(o.wall_margin)}, {"discard", opt(o.discard)}, {"max_lag", o.max_lag},
-                  {"beta", o.beta}, {"top_fraction", o.top_fraction}, {"blocks", o.blocks},
-                  {"bootstrap", o.bootstrap}, {"bootstrap_seed", o.bootstrap_seed},
+  j["options"] = {{"region_y0", opt(o.region_y0)},
+                  {"region_y1", opt(o.region_y1)},
+                  {"wall_margin", opt(o.wall_margin)},
+                  {"discard", opt(o.discard)},
+                  {"max_lag", o.max_lag},
+                  {"beta", o.beta},
+                  {"top_fraction", o.top_fraction},
+                  {"blocks", o.blocks},
+                  {"bootstrap", o.bootstrap},
+                  {"bootstrap_seed", o.bootstrap_seed},
                   {"chain_windows", o.chain_windows}};
-  j["units"] = {{"length", "d (small-disk diameter)"}, {"time", "sqrt(d/g)"}, {"velocity", "d / sqrt(d/g)"},
-                {"stress", "m g / d (m: small-disk mass)"}, {"stress_gradient", "m g / d^2"}};
+  j["units"] = {{"length", "d (small-disk diameter)"},
+                {"time", "sqrt(d/g)"},
+                {"velocity", "d / sqrt(d/g)"},
+                {"stress", "m g / d (m: small-disk mass)"},
+                {"stress_gradient", "m g / d^2"}};
   j["runs"] = json::array();
   for (const auto& r : sw.runs) j["runs"].push_back(run_json(r));
   j["ensembles"] = json::array();
@@ -173,7 +199,8 @@ void write_tables(const SweepAnalysis& sw, const AnalysisOptions& options, const
     Csv t(dir / "autocorrelation.csv", "run,opening_d,quantity,lag_time,C,C_err");
     for (const auto& r : sw.runs)
       for (const auto& a : r.autocorrelation)
-        for (std::size_t k = 0; k < a.C.size(); ++k) t.row(r.path, r.opening, name(a.quantity), a.lag[k], a.C[k], a.C_err[k]);
+        for (std::size_t k = 0; k < a.C.size(); ++k)
+          t.row(r.path, r.opening, name(a.quantity), a.lag[k], a.C[k], a.C_err[k]);
   }
   {
     Csv t(dir / "timescales.csv", "run,opening_d,quantity,tau_01_time,tau_01_err_time,note");
@@ -198,8 +225,8 @@ void write_tables(const SweepAnalysis& sw, const AnalysisOptions& options, const
                 f->converged ? std::string() : f->message);
         t.row(r.path, r.opening, name(s.quantity), name(s.axis), "crossing_0.4", s.lambda_04.value, s.lambda_04.error,
               kNaN, kNaN, s.lambda_04.available(), s.lambda_04.note);
-        t.row(r.path, r.opening, name(s.quantity), name(s.axis), "crossing_1/e", s.y_1e.value, s.y_1e.error, kNaN,
-              kNaN, s.y_1e.available(), s.y_1e.note);
+        t.row(r.path, r.opening, name(s.quantity), name(s.axis), "crossing_1/e", s.y_1e.value, s.y_1e.error, kNaN, kNaN,
+              s.y_1e.available(), s.y_1e.note);
       }
   }
   {
@@ -297,8 +324,8 @@ std::string text_summary(const SweepAnalysis& sw) {
     s += fmt::format("  lambda(vy) = {}  lambda(syy) = {}  (beta = {:g} fixed)\n",
                      vy ? pm(vy->fixed_beta.lambda) : "n/a", syy ? pm(syy->fixed_beta.lambda) : "n/a",
                      vy ? vy->fixed_beta.beta.value : kNaN);
-    s += fmt::format("  dx sxy = {}  dy syy = {}  weight density = {}\n", pm(r.momentum.dx_sxy),
-                     pm(r.momentum.dy_syy), pm(r.momentum.weight_density));
+    s += fmt::format("  dx sxy = {}  dy syy = {}  weight density = {}\n", pm(r.momentum.dx_sxy), pm(r.momentum.dy_syy),
+                     pm(r.momentum.weight_density));
     s += fmt::format("  chains: {} windows, largest {} disks, stress share {}\n", r.chains.windows,
                      pm(r.chains.largest), pm(r.chains.stress_fraction));
   }

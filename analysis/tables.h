@@ -2,10 +2,9 @@
 // Output of `hopper analyze`: tidy CSV tables and summary.json (README
 // section "analysis" documents every column and key), and a short summary.
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "analysis/results.h"
 

@@ -2,15 +2,13 @@
 // written as tidy CSV tables and summary.json (README section "analysis").
 #include <fmt/core.h>
 
-#include <chrono>
 #include <cstdio>
 #include <memory>
 
-#include "analysis/results.h"
+#include "analysis/batch.h"
 #include "analysis/tables.h"
 #include "app/commands.h"
 #include "core/error.h"
-#include "io/run_reader.h"
 
 namespace hopperflow::app {
 namespace {
@@ -33,32 +31,17 @@ void run_analyze(AnalyzeArgs& a) {
   }
   o.wall_margin = a.wall_margin;
   o.discard = a.discard;
-  if (!(o.top_fraction > 0 && o.top_fraction <= 1))
-    throw Error(fmt::format("--top-fraction must be in (0, 1], got {:g}", o.top_fraction));
-  if (!(o.beta > 0)) throw Error(fmt::format("--beta must be > 0, got {:g}", o.beta));
-  if (!(o.max_lag > 0)) throw Error(fmt::format("--max-lag must be > 0, got {:g}", o.max_lag));
-
-  std::vector<analysis::RunAnalysis> runs;
-  std::vector<std::pair<std::string, std::string>> failed;
-  for (const auto& file : a.files) {
-    const auto start = std::chrono::steady_clock::now();
-    try {
-      io::RunReader run(file);
-      runs.push_back(analysis::analyze_run(run, o));
-    } catch (const Error& e) {
-      std::string why = e.what();
-      if (why.find(file) == std::string::npos) why = file + ": " + why;
-      if (!a.keep_going)
-        throw Error(fmt::format("{}\n(no tables written; --keep-going analyses the other files)", why));
-      fmt::print(stderr, "hopper analyze: skipping {}\n", why);
-      failed.emplace_back(file, why);
-      continue;
-    }
-    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (!a.quiet) fmt::print("analysed {} ({} frames) in {:.2f} s\n", file, runs.back().frames, secs);
+  analysis::BatchResult batch;
+  try {
+    batch = analysis::analyze_files(a.files, o, a.keep_going, [&](const std::string& line) {
+      if (!a.quiet) fmt::print("{}\n", line);
+    });
+  } catch (const Error& e) {
+    if (a.keep_going || a.files.size() < 2) throw;
+    throw Error(fmt::format("{}\n(no tables written; --keep-going analyses the other files)", e.what()));
   }
-  if (runs.empty()) throw Error(fmt::format("none of the {} run files could be analysed", a.files.size()));
-  const auto sweep = analysis::analyze_sweep(std::move(runs));
+  const auto& sweep = batch.sweep;
+  const auto& failed = batch.failed;
   analysis::write_tables(sweep, o, a.output, failed);
   if (!a.quiet) fmt::print("{}", analysis::text_summary(sweep));
   fmt::print("tables and summary.json written to {}\n", a.output);

@@ -2,12 +2,12 @@
 // A synthetic run file with known answers, written through io::RunWriter:
 // AR(1) box fluctuations about known means, linear stress profiles, a fixed
 // exit rate and one hand-made chain of frequent colliders.
+#include <fmt/core.h>
+
 #include <cmath>
 #include <filesystem>
 #include <random>
 #include <string>
-
-#include <fmt/core.h>
 
 #include "core/frame.h"
 #include "io/run_writer.h"
@@ -84,7 +84,8 @@ inline void write_synthetic_run(const std::filesystem::path& path, const Synthet
       f.collisions[i] = in_chain ? 100 : 2;
     }
     f.pairs.clear();
-    for (int i = 0; i + 1 < s.chain; ++i) f.pairs.push_back({static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(i + 1), 50});
+    for (int i = 0; i + 1 < s.chain; ++i)
+      f.pairs.push_back({static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(i + 1), 50});
     for (std::int64_t m = 0; m < s.background_pairs && s.chain + m + 2 < s.n; ++m)
       f.pairs.push_back({static_cast<std::uint32_t>(s.chain + 1 + m), static_cast<std::uint32_t>(s.chain + 2 + m), 1});
     f.diag = {};

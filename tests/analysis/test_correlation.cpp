@@ -64,8 +64,8 @@ TEST(Autocorrelation, Ar1DecayTimeRecovered) {
 
 TEST(Autocorrelation, NotReachingThresholdIsReportedNotANumber) {
   const auto x = fluctuations(testdata::ar1_series(4000, 4, 0.999, 2));
-  const auto a = measure_autocorrelation(Quantity::sxy, x, time_blocks(x.rows(), 4), 20, 0.05,
-                                         bootstrap_samples(4, 20, 1));
+  const auto a =
+      measure_autocorrelation(Quantity::sxy, x, time_blocks(x.rows(), 4), 20, 0.05, bootstrap_samples(4, 20, 1));
   EXPECT_FALSE(a.tau_01.available());
   EXPECT_NE(a.tau_01.note.find("does not drop to 0.1"), std::string::npos) << a.tau_01.note;
 }

@@ -72,7 +72,7 @@ TEST(EndToEnd, ShortRealRunObeysConservationLaws) {
   const auto& mb = r.momentum;
   ASSERT_TRUE(mb.weight_density.available());
   EXPECT_GT(mb.weight_density.value, 0.5 * mb.mass_per_area);  // dense: φ > 0.5
-  EXPECT_LT(mb.dy_syy.value, 0.0);                           // pressure grows downwards
+  EXPECT_LT(mb.dy_syy.value, 0.0);                             // pressure grows downwards
   const double support = -(mb.dx_sxy.value + mb.dy_syy.value);
   EXPECT_NEAR(support, mb.weight_density.value, 0.35 * mb.weight_density.value);
 

@@ -74,8 +74,8 @@ TEST(PaperSize, FftVersusDirectLaggedSums) {
   };
   const auto [fft, a] = time(LagMethod::fft);
   const auto [direct, b] = time(LagMethod::direct);
-  fmt::print("lagged sums, 144 boxes x 10000 frames, 200 lags: fft {:.3f} s, direct {:.3f} s (x{:.1f})\n", fft,
-             direct, direct / fft);
+  fmt::print("lagged sums, 144 boxes x 10000 frames, 200 lags: fft {:.3f} s, direct {:.3f} s (x{:.1f})\n", fft, direct,
+             direct / fft);
   EXPECT_NEAR(a, b, 1e-9 * std::abs(b));
   EXPECT_LT(fft, direct);
 }

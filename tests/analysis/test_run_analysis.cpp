@@ -133,9 +133,8 @@ TEST_F(RunAnalysisTest, CliWritesTablesAndSummary) {
   const fs::path out = dir_ / "tables";
   ASSERT_EQ(run_cli({(dir_ / "a.h5").string(), (dir_ / "b.h5").string(), "-o", out.string(), "-q"}), 0);
   for (const char* t : {"runs.csv", "fields.csv", "autocorrelation.csv", "timescales.csv", "spatial_correlation.csv",
-                        "lengths.csv", "momentum_balance.csv", "chains.csv", "chain_sizes.csv",
-                        "chain_orientation.csv", "ensembles.csv", "ensemble_scales.csv", "sweep_fits.csv",
-                        "summary.json"})
+                        "lengths.csv", "momentum_balance.csv", "chains.csv", "chain_sizes.csv", "chain_orientation.csv",
+                        "ensembles.csv", "ensemble_scales.csv", "sweep_fits.csv", "summary.json"})
     EXPECT_TRUE(fs::exists(out / t)) << t;
   std::ifstream in(out / "autocorrelation.csv");
   std::string header;
