@@ -6,16 +6,17 @@
 //      event carries the partner's event counter at prediction time — if the
 //      partner has changed since (counter bumped), the event is stale: the
 //      disk is re-predicted and nothing else happens (lazy invalidation);
-//   3. otherwise the disks involved are advanced to the event time, the
-//      collision rule applied, counters bumped, and only those disks
+//   3. otherwise the positions of the disks involved are evaluated at the
+//      event time, the collision rule applied, counters bumped, and only those disks
 //      re-predicted (one scheduled event per disk: its earliest);
 //   4. a frame tick closes the window [t, t + tau]: the Frame is filled and
 //      handed to the sink, and the snapshot for the next window is taken.
-// Time: every disk stores its state at its own local time t_i (only disks
-// taking part in an event are touched); the global time is a double.
-// Over 1000 time units its resolution is ulp(1000) = 1.1e-13, a position
-// error of ~1e-13 at unit speed, far below any physical scale, and it does
-// not accumulate: each disk's position is recomputed from its last event.
+// Time: trajectories are stored relative to a reference time t_ref that is
+// moved to "now" at every frame tick (and at least every time unit), so the
+// extrapolation interval s = t - t_ref stays <= max(tau, 1) and positions keep
+// full double precision. Event times are absolute doubles: over 1000 time
+// units their resolution is ulp(1000) = 1.1e-13, a position error of ~1e-13
+// at unit speed, far below any physical scale, and it does not accumulate.
 #include "engine/simulation.h"
 
 #include <fmt/core.h>
@@ -37,16 +38,22 @@ namespace hopperflow::engine {
 
 namespace {
 
-// Hot per-disk state: one 64-byte cache line.
-struct alignas(64) Disk {
-  double x, y, vx, vy;  // at local time t
-  double t;
+// Hot per-disk state (48 bytes). The free-flight trajectory is stored as
+// position and velocity extrapolated to the common reference time t_ref:
+//   r(t) = (x, y) + (vx, vy) s + g s^2 / 2,   v(t) = (vx, vy) + g s,   s = t - t_ref,
+// so a disk–disk prediction needs no per-partner time and gravity cancels
+// exactly. t_ref is moved up to "now" at every frame tick (re-basing), so s
+// stays small and no precision is lost over long runs.
+// While waiting for re-insertion (cell = -1) x, y, vx, vy hold the parked
+// position and the exit velocity as plain values.
+struct Disk {
+  double x, y, vx, vy;
   double r;
   double m;
   std::uint32_t counter;  // bumped whenever the trajectory jumps (collision, re-insertion)
   std::int32_t cell;      // -1 while waiting for re-insertion
 };
-static_assert(sizeof(Disk) == 64);
+static_assert(sizeof(Disk) == 56);
 
 enum class Kind : std::uint8_t { None, Disk, Cell, Wall, Corner, Outlet, Reinsert };
 enum WallId : std::uint8_t { kLeft, kRight, kFloor, kLid };
@@ -67,6 +74,7 @@ struct Event {
   std::uint8_t aux = 0;
 };
 
+constexpr double kRebaseInterval = 1.0;  // longest s = t - t_ref between re-basings
 constexpr double kReinsertRetry = 0.01;  // time until a blocked re-insertion is retried
 constexpr int kReinsertAttempts = 100;
 constexpr std::uint64_t kCheckEvery = 4096;          // stop flag, clock
@@ -88,26 +96,25 @@ class SimulationImpl {
   std::vector<double> radius_;
   std::vector<int> species_;
   double now_ = 0.0;
+  double t_ref_ = 0.0, s_ = 0.0;  // reference time of the stored trajectories, s_ = now_ - t_ref_
 
  private:
   // --- geometry helpers
-  void advance(Disk& d) const {
-    const double dt = now_ - d.t;
-    if (dt == 0.0) return;
-    d.x += (d.vx + 0.5 * gx_ * dt) * dt;
-    d.y += (d.vy + 0.5 * gy_ * dt) * dt;
-    d.vx += gx_ * dt;
-    d.vy += gy_ * dt;
-    d.t = now_;
+  // Position and velocity of an active disk now.
+  Vec2 pos(const Disk& d) const { return {d.x + (d.vx + 0.5 * gx_ * s_) * s_, d.y + (d.vy + 0.5 * gy_ * s_) * s_}; }
+  Vec2 vel(const Disk& d) const { return {d.vx + gx_ * s_, d.vy + gy_ * s_}; }
+  // Sets the trajectory through position p with velocity v now.
+  void set_motion(Disk& d, Vec2 p, Vec2 v) const {
+    d.vx = v.x - gx_ * s_;
+    d.vy = v.y - gy_ * s_;
+    d.x = p.x - (d.vx + 0.5 * gx_ * s_) * s_;
+    d.y = p.y - (d.vy + 0.5 * gy_ * s_) * s_;
   }
-  Vec2 position_at(const Disk& d, double t) const {
-    const double dt = t - d.t;
-    return {d.x + (d.vx + 0.5 * gx_ * dt) * dt, d.y + (d.vy + 0.5 * gy_ * dt) * dt};
+  void set_now(double t) {
+    now_ = t;
+    s_ = now_ - t_ref_;
   }
-  Vec2 velocity_at(const Disk& d, double t) const {
-    const double dt = t - d.t;
-    return {d.vx + gx_ * dt, d.vy + gy_ * dt};
-  }
+  void rebase();
   // Into [0, L) along a periodic direction; positions are never more than
   // one period outside, so one conditional shift suffices.
   double wrap_x(double x) const {
@@ -135,10 +142,7 @@ class SimulationImpl {
   }
 
   // --- events
-  void predict(std::uint32_t i) { gravity_ ? predict_impl<true>(i) : predict_impl<false>(i); }
-  // kGravity = false drops the g terms (bit-identical: they are exact zeros).
-  template <bool kGravity>
-  void predict_impl(std::uint32_t i);
+  void predict(std::uint32_t i);
   void schedule_tick();
   void do_disk_disk(std::uint32_t i, std::uint32_t j);
   void do_cell(std::uint32_t i, std::uint8_t dir);
@@ -268,7 +272,6 @@ SimulationImpl::SimulationImpl(const SceneDesc& scene)
     d.y = init.position[i].y;
     d.vx = init.velocity[i].x;
     d.vy = init.velocity[i].y;
-    d.t = 0.0;
     d.r = radius_[i];
     d.m = disk_mass(s, 2.0 * d.r);
     d.counter = 0;
@@ -291,10 +294,9 @@ void SimulationImpl::schedule_tick() {
   queue_.update(tick_key_, t);
 }
 
-template <bool kGravity>
-void SimulationImpl::predict_impl(std::uint32_t i) {
-  Disk& d = disks_[i];
-  advance(d);
+void SimulationImpl::predict(std::uint32_t i) {
+  const Disk& d = disks_[i];
+  const Vec2 p = pos(d), v = vel(d);
   double best = kNever;
   Event ev;
   auto consider = [&](double t, Kind kind, std::uint8_t aux) {
@@ -308,55 +310,48 @@ void SimulationImpl::predict_impl(std::uint32_t i) {
 
   // Cell crossings (quadratic in time under gravity).
   const double xl = grid_.x_lo(ix), xh = grid_.x_hi(ix), yl = grid_.y_lo(iy), yh = grid_.y_hi(iy);
-  if (xl > -kNever) consider(first_downward_crossing(d.x - xl, d.vx, gx_), Kind::Cell, kXLo);
-  if (xh < kNever) consider(first_downward_crossing(xh - d.x, -d.vx, -gx_), Kind::Cell, kXHi);
-  if (yl > -kNever) consider(first_downward_crossing(d.y - yl, d.vy, gy_), Kind::Cell, kYLo);
-  if (yh < kNever) consider(first_downward_crossing(yh - d.y, -d.vy, -gy_), Kind::Cell, kYHi);
+  if (xl > -kNever) consider(first_downward_crossing(p.x - xl, v.x, gx_), Kind::Cell, kXLo);
+  if (xh < kNever) consider(first_downward_crossing(xh - p.x, -v.x, -gx_), Kind::Cell, kXHi);
+  if (yl > -kNever) consider(first_downward_crossing(p.y - yl, v.y, gy_), Kind::Cell, kYLo);
+  if (yh < kNever) consider(first_downward_crossing(yh - p.y, -v.y, -gy_), Kind::Cell, kYHi);
 
   // Walls: a contact happens in the edge cell (cells are wider than a diameter).
   if (!px_) {
-    if (ix == 0) consider(first_downward_crossing(d.x - d.r, d.vx, gx_), Kind::Wall, kLeft);
-    if (ix == grid_.nx() - 1) consider(first_downward_crossing(width_ - d.r - d.x, -d.vx, -gx_), Kind::Wall, kRight);
+    if (ix == 0) consider(first_downward_crossing(p.x - d.r, v.x, gx_), Kind::Wall, kLeft);
+    if (ix == grid_.nx() - 1) consider(first_downward_crossing(width_ - d.r - p.x, -v.x, -gx_), Kind::Wall, kRight);
   }
   if (!py_) {
     if (iy == 0) {
-      const double t_floor = first_downward_crossing(d.y - d.r, d.vy, gy_);
+      const double t_floor = first_downward_crossing(p.y - d.r, v.y, gy_);
       if (!hopper_) {
         consider(t_floor, Kind::Wall, kFloor);
       } else {
-        if (t_floor < best && !in_opening(d.x + (d.vx + 0.5 * gx_ * t_floor) * t_floor))
+        if (t_floor < best && !in_opening(p.x + (v.x + 0.5 * gx_ * t_floor) * t_floor))
           consider(t_floor, Kind::Wall, kFloor);
-        const double t_out = first_downward_crossing(d.y, d.vy, gy_);
-        if (t_out < best && in_opening(d.x + (d.vx + 0.5 * gx_ * t_out) * t_out)) consider(t_out, Kind::Outlet, 0);
+        const double t_out = first_downward_crossing(p.y, v.y, gy_);
+        if (t_out < best && in_opening(p.x + (v.x + 0.5 * gx_ * t_out) * t_out)) consider(t_out, Kind::Outlet, 0);
       }
     }
-    if (lid_ && iy == grid_.ny() - 1) consider(first_downward_crossing(height_ - d.r - d.y, -d.vy, -gy_), Kind::Wall, kLid);
+    if (lid_ && iy == grid_.ny() - 1) consider(first_downward_crossing(height_ - d.r - p.y, -v.y, -gy_), Kind::Wall, kLid);
   }
 
-  // Disk–disk: the 3 x 3 cell neighbourhood (precomputed, with periodic image shifts).
+  // Disk–disk: the 3 x 3 cell neighbourhood (precomputed, with periodic image
+  // shifts). Equal accelerations cancel: relative motion is a straight line,
+  // computed from the reference-time trajectories without any gravity term.
+  const double rx = d.x + d.vx * s_, ry = d.y + d.vy * s_;
   const CellNeighbours& nb = neighbours_[d.cell];
   for (int q = 0; q < nb.n; ++q) {
     const int c = nb.cell[q];
-    const double shift_x = nb.sx[q], shift_y = nb.sy[q];
+    const double shift_x = nb.sx[q] - rx, shift_y = nb.sy[q] - ry;
     const std::uint32_t* members = grid_.begin(c);
     const std::uint32_t count = grid_.count(c);
     for (std::uint32_t k = 0; k < count; ++k) {
       const std::uint32_t j = members[k];
       if (j == i) continue;
       const Disk& o = disks_[j];
-      const double dt = now_ - o.t;
-      double dvx, dvy, drx, dry;
-      if constexpr (kGravity) {
-        dvx = o.vx + gx_ * dt - d.vx;
-        dvy = o.vy + gy_ * dt - d.vy;
-        drx = o.x + (o.vx + 0.5 * gx_ * dt) * dt + shift_x - d.x;
-        dry = o.y + (o.vy + 0.5 * gy_ * dt) * dt + shift_y - d.y;
-      } else {
-        dvx = o.vx - d.vx;
-        dvy = o.vy - d.vy;
-        drx = o.x + o.vx * dt + shift_x - d.x;
-        dry = o.y + o.vy * dt + shift_y - d.y;
-      }
+      const double dvx = o.vx - d.vx, dvy = o.vy - d.vy;
+      const double drx = o.x + o.vx * s_ + shift_x;
+      const double dry = o.y + o.vy * s_ + shift_y;
       const double b = drx * dvx + dry * dvy;
       if (b >= 0.0) continue;  // receding
       const double sigma = d.r + o.r;
@@ -378,9 +373,9 @@ void SimulationImpl::predict_impl(std::uint32_t i) {
   if (hopper_ && iy == 0) {
     for (int c = 0; c < 2; ++c) {
       if (std::abs(ix - corner_col_[c]) > 1 && !(px_ && std::abs(ix - corner_col_[c]) == grid_.nx() - 1)) continue;
-      Vec2 rel = min_image(Vec2{d.x, d.y} - corner_[c]);
+      const Vec2 rel = min_image(p - corner_[c]);
       const double window = std::min(best, 1e6);
-      consider(corner_time(rel, {d.vx, d.vy}, {gx_, gy_}, d.r, window), Kind::Corner, static_cast<std::uint8_t>(c));
+      consider(corner_time(rel, v, {gx_, gy_}, d.r, window), Kind::Corner, static_cast<std::uint8_t>(c));
     }
   }
 
@@ -391,21 +386,26 @@ void SimulationImpl::predict_impl(std::uint32_t i) {
 void SimulationImpl::do_disk_disk(std::uint32_t i, std::uint32_t j) {
   Disk& a = disks_[i];
   Disk& b = disks_[j];
-  advance(a);
-  advance(b);
-  const Vec2 dr = min_image({b.x - a.x, b.y - a.y});
+  const Vec2 pa = pos(a), pb = pos(b);
+  const Vec2 dr = min_image(pb - pa);
   const double dist = norm(dr);
   const Vec2 n = (1.0 / dist) * dr;
-  Vec2 va{a.vx, a.vy}, vb{b.vx, b.vy};
+  Vec2 va = vel(a), vb = vel(b);
   const PairImpulse p = collide_disks(va, vb, a.m, b.m, n, disk_law_);
   if (p.impulse == 0.0) {  // re-check failed: grazing/receding by round-off
     predict(i);
     return;
   }
-  a.vx = va.x;
-  a.vy = va.y;
-  b.vx = vb.x;
-  b.vy = vb.y;
+  // Velocity jumps at fixed position: the reference-time values shift by dv and -dv s.
+  const Vec2 dva = va - vel(a), dvb = vb - vel(b);
+  a.vx += dva.x;
+  a.vy += dva.y;
+  a.x -= dva.x * s_;
+  a.y -= dva.y * s_;
+  b.vx += dvb.x;
+  b.vy += dvb.y;
+  b.x -= dvb.x * s_;
+  b.y -= dvb.y * s_;
   ++a.counter;
   ++b.counter;
   ++collisions_;
@@ -415,7 +415,7 @@ void SimulationImpl::do_disk_disk(std::uint32_t i, std::uint32_t j) {
   // Stress: I on j times r = r_j - r_i, attributed to the box of the contact point.
   const Vec2 imp = p.impulse * n;
   const double sxx = imp.x * dr.x, sxy = imp.x * dr.y, syx = imp.y * dr.x, syy = imp.y * dr.y;
-  const double cx = wrap_x(a.x + a.r * n.x), cy = wrap_y(a.y + a.r * n.y);
+  const double cx = wrap_x(pa.x + a.r * n.x), cy = wrap_y(pa.y + a.r * n.y);
   const FieldGrid& g = frame_.grid;
   const std::size_t box = g.index(g.ix_of(cx), g.iy_of(cy));
   BoxFields& f = frame_.fields;
@@ -435,10 +435,9 @@ void SimulationImpl::do_disk_disk(std::uint32_t i, std::uint32_t j) {
 
 void SimulationImpl::do_cell(std::uint32_t i, std::uint8_t dir) {
   Disk& d = disks_[i];
-  advance(d);
   int ix = grid_.ix(d.cell), iy = grid_.iy(d.cell);
   grid_.remove(i, d.cell);
-  switch (dir) {
+  switch (dir) {  // crossing a periodic boundary shifts the stored trajectory by one period
     case kXLo:
       if (--ix < 0) {
         ix += grid_.nx();
@@ -472,28 +471,26 @@ void SimulationImpl::do_cell(std::uint32_t i, std::uint8_t dir) {
 
 void SimulationImpl::do_wall(std::uint32_t i, std::uint8_t wall) {
   Disk& d = disks_[i];
-  advance(d);
-  Vec2 v{d.vx, d.vy};
-  switch (wall) {
+  Vec2 p = pos(d), v = vel(d);
+  switch (wall) {  // snap to exact contact (removes round-off overlap), then bounce
     case kLeft:
-      d.x = d.r;
+      p.x = d.r;
       collide_wall(v, {1, 0}, wall_law_);
       break;
     case kRight:
-      d.x = width_ - d.r;
+      p.x = width_ - d.r;
       collide_wall(v, {-1, 0}, wall_law_);
       break;
     case kFloor:
-      d.y = d.r;
+      p.y = d.r;
       collide_wall(v, {0, 1}, wall_law_);
       break;
     default:
-      d.y = height_ - d.r;
+      p.y = height_ - d.r;
       collide_wall(v, {0, -1}, lid_law_);
       break;
   }
-  d.vx = v.x;
-  d.vy = v.y;
+  set_motion(d, p, v);
   ++d.counter;
   ++wall_collisions_;
   predict(i);
@@ -501,17 +498,14 @@ void SimulationImpl::do_wall(std::uint32_t i, std::uint8_t wall) {
 
 void SimulationImpl::do_corner(std::uint32_t i, std::uint8_t c) {
   Disk& d = disks_[i];
-  advance(d);
-  const Vec2 rel = min_image(Vec2{d.x, d.y} - corner_[c]);
+  const Vec2 rel = min_image(pos(d) - corner_[c]);
   const double dist = norm(rel);
   const Vec2 n = dist > 0 ? (1.0 / dist) * rel : Vec2{0, 1};
   // Snap to exact contact (removes round-off overlap) and bounce off the point.
-  d.x = wrap_x(corner_[c].x + d.r * n.x);
-  d.y = corner_[c].y + d.r * n.y;
-  Vec2 v{d.vx, d.vy};
+  const Vec2 p{wrap_x(corner_[c].x + d.r * n.x), corner_[c].y + d.r * n.y};
+  Vec2 v = vel(d);
   collide_wall(v, n, wall_law_);
-  d.vx = v.x;
-  d.vy = v.y;
+  set_motion(d, p, v);
   ++d.counter;
   ++wall_collisions_;
   predict(i);
@@ -519,13 +513,11 @@ void SimulationImpl::do_corner(std::uint32_t i, std::uint8_t c) {
 
 void SimulationImpl::do_outlet(std::uint32_t i) {
   Disk& d = disks_[i];
-  advance(d);
+  Vec2 p = pos(d), v = vel(d);
   if (rng_.uniform() < scene_.reflect_probability) {
-    d.y = 0.0;
-    Vec2 v{d.vx, d.vy};
+    p.y = 0.0;
     collide_wall(v, {0, 1}, wall_law_);
-    d.vx = v.x;
-    d.vy = v.y;
+    set_motion(d, p, v);
     ++d.counter;
     ++reflections_;
     predict(i);
@@ -534,6 +526,10 @@ void SimulationImpl::do_outlet(std::uint32_t i) {
   ++exits_;
   grid_.remove(i, d.cell);
   d.cell = -1;
+  d.x = p.x;  // parked: plain position and exit velocity
+  d.y = p.y;
+  d.vx = v.x;
+  d.vy = v.y;
   ++d.counter;
   try_reinsert(i);
 }
@@ -556,18 +552,15 @@ void SimulationImpl::try_reinsert(std::uint32_t i) {
         const int cc = cy * grid_.nx() + cx;
         for (std::uint32_t k = 0; k < grid_.count(cc) && free; ++k) {
           const Disk& o = disks_[grid_.begin(cc)[k]];
-          const Vec2 p = position_at(o, now_);
-          const Vec2 dr = min_image({p.x - x, p.y - y});
+          const Vec2 dr = min_image(pos(o) - Vec2{x, y});
           const double sig = d.r + o.r;
           if (norm2(dr) <= sig * sig * (1.0 + 1e-9)) free = false;
         }
       }
     }
     if (!free) continue;
-    d.x = x;
-    d.y = y;
-    d.t = now_;
-    if (scene_.reinsert_zero_velocity) d.vx = d.vy = 0.0;
+    const Vec2 v = scene_.reinsert_zero_velocity ? Vec2{0, 0} : Vec2{d.vx, d.vy};
+    set_motion(d, {x, y}, v);
     d.cell = c;
     grid_.insert(i, c);
     ++d.counter;
@@ -576,12 +569,25 @@ void SimulationImpl::try_reinsert(std::uint32_t i) {
     return;
   }
   // No room now: keep the disk pending and retry shortly (a disk is never lost).
-  d.t = now_;
   events_[i] = Event{0, 0, Kind::Reinsert, 0};
   queue_.update(i, now_ + kReinsertRetry);
 }
 
+void SimulationImpl::rebase() {
+  for (Disk& d : disks_) {
+    if (d.cell < 0) continue;
+    const Vec2 p = pos(d), v = vel(d);
+    d.x = p.x;
+    d.y = p.y;
+    d.vx = v.x;
+    d.vy = v.y;
+  }
+  t_ref_ = now_;
+  s_ = 0.0;
+}
+
 void SimulationImpl::start_window() {
+  rebase();
   const std::size_t n = disks_.size();
   window_start_ = now_;
   frame_.position.resize(n);
@@ -599,8 +605,8 @@ void SimulationImpl::start_window() {
       p = {d.x, d.y};
       v = {0, 0};
     } else {
-      p = position_at(d, now_);
-      v = velocity_at(d, now_);
+      p = pos(d);
+      v = vel(d);
       const std::size_t box = g.index(g.ix_of(wrap_x(p.x)), g.iy_of(wrap_y(p.y)));
       f.count[box] += 1;
       f.vx[box] += v.x;
@@ -680,11 +686,11 @@ RunStats SimulationImpl::run(double t_end, const Simulation::FrameSink& sink, co
   for (;;) {
     const double t = queue_.top_time();
     if (t > limit) {
-      now_ = std::max(now_, std::min(t_end, limit));
+      set_now(std::max(now_, std::min(t_end, limit)));
       break;
     }
     const std::uint32_t key = queue_.top_key();
-    now_ = t;
+    set_now(t);
     if (key == tick_key_) {
       finish_frame();
       ++frames;
@@ -694,6 +700,7 @@ RunStats SimulationImpl::run(double t_end, const Simulation::FrameSink& sink, co
       schedule_tick();
       continue;
     }
+    if (s_ > kRebaseInterval) rebase();
     const Event ev = events_[key];
     switch (ev.kind) {
       case Kind::Disk:
@@ -773,7 +780,7 @@ double SimulationImpl::max_overlap() const {
   for (std::size_t i = 0; i < n; ++i) {
     const Disk& d = disks_[i];
     if (d.cell < 0) continue;
-    const Vec2 pi = position_at(d, now_);
+    const Vec2 pi = pos(d);
     const int ix = grid_.ix(d.cell), iy = grid_.iy(d.cell);
     for (int oy = -1; oy <= 1; ++oy)
       for (int ox = -1; ox <= 1; ++ox) {
@@ -786,7 +793,7 @@ double SimulationImpl::max_overlap() const {
           const std::uint32_t j = grid_.begin(c)[k];
           if (j <= i) continue;
           const Disk& o = disks_[j];
-          const Vec2 dr = min_image(position_at(o, now_) - pi);
+          const Vec2 dr = min_image(pos(o) - pi);
           worst = std::max(worst, d.r + o.r - norm(dr));
         }
       }
@@ -804,6 +811,7 @@ void SimulationImpl::set_state(const std::vector<Vec2>& position, const std::vec
   if (position.size() != disks_.size() || velocity.size() != disks_.size())
     throw Error(fmt::format("set_state: {} positions and {} velocities for {} disks", position.size(),
                             velocity.size(), disks_.size()));
+  rebase();  // s_ = 0: stored values are plain positions and velocities
   for (std::uint32_t i = 0; i < disks_.size(); ++i) {
     Disk& d = disks_[i];
     if (d.cell >= 0) grid_.remove(i, d.cell);
@@ -811,7 +819,6 @@ void SimulationImpl::set_state(const std::vector<Vec2>& position, const std::vec
     d.y = wrap_y(position[i].y);
     d.vx = velocity[i].x;
     d.vy = velocity[i].y;
-    d.t = now_;
     ++d.counter;
     d.cell = grid_.cell_of(d.x, d.y);
     grid_.insert(i, d.cell);
@@ -824,7 +831,7 @@ Diagnostics SimulationImpl::diagnostics() const {
   Diagnostics dg;
   for (const Disk& d : disks_) {
     if (d.cell < 0) continue;
-    const Vec2 p = position_at(d, now_), v = velocity_at(d, now_);
+    const Vec2 p = pos(d), v = vel(d);
     dg.kinetic_energy += 0.5 * d.m * norm2(v);
     dg.potential_energy -= d.m * (gx_ * p.x + gy_ * p.y);
   }
