@@ -6,7 +6,7 @@
 namespace hopperflow::io::layout {
 
 inline constexpr std::string_view kFormat = "hopperflow-run";
-inline constexpr int kFormatVersion = 1;
+inline constexpr int kFormatVersion = 2;  // 2: pairs as i/j/count columns
 
 inline constexpr const char* kParticles = "/particles/hopper";
 inline constexpr const char* kPosition = "/particles/hopper/position";

@@ -220,7 +220,9 @@ class RunReaderImpl {
     std::string pstep = fmt::format("{}/step", layout::kPairs), poff = fmt::format("{}/offset", layout::kPairs);
     hsize_t np = open_dataset(pstep, {});
     hsize_t noff = open_dataset(poff, {});
-    hsize_t rows = open_dataset(fmt::format("{}/value", layout::kPairs), {3});
+    hsize_t rows = open_dataset(fmt::format("{}/i", layout::kPairs), {});
+    rows = std::min(rows, open_dataset(fmt::format("{}/j", layout::kPairs), {}));
+    rows = std::min(rows, open_dataset(fmt::format("{}/count", layout::kPairs), {}));
     if (noff == 0) throw Error(fmt::format("{}: {} is empty (it must start with 0)", ctx_, poff));
     np = std::min(np, noff - 1);
     pair_steps_ = read_all<std::int64_t>(pstep, H5T_NATIVE_INT64, np);
@@ -291,11 +293,16 @@ std::vector<PairCount> RunReader::read_pairs(std::int64_t frame) const {
   std::int64_t k = impl_->pair_index(frame);
   if (k < 0) return {};
   std::int64_t a = impl_->pair_offsets_[k], b = impl_->pair_offsets_[k + 1];
-  std::vector<std::uint32_t> raw(3 * static_cast<std::size_t>(b - a));
-  h5::read_rows(impl_->dataset(fmt::format("{}/value", layout::kPairs)), H5T_NATIVE_UINT32, a, b - a, raw.data(),
-                impl_->ctx_);
-  std::vector<PairCount> out(static_cast<std::size_t>(b - a));
-  for (std::size_t r = 0; r < out.size(); ++r) out[r] = {raw[3 * r], raw[3 * r + 1], raw[3 * r + 2]};
+  const auto n = static_cast<std::size_t>(b - a);
+  std::vector<std::uint32_t> col[3];
+  const char* names[3] = {"i", "j", "count"};
+  for (int c = 0; c < 3; ++c) {
+    col[c].resize(n);
+    h5::read_rows(impl_->dataset(fmt::format("{}/{}", layout::kPairs, names[c])), H5T_NATIVE_UINT32, a, b - a,
+                  col[c].data(), impl_->ctx_);
+  }
+  std::vector<PairCount> out(n);
+  for (std::size_t r = 0; r < n; ++r) out[r] = {col[0][r], col[1][r], col[2][r]};
   return out;
 }
 
