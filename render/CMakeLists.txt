@@ -4,8 +4,8 @@
 # Two libraries so one area's half-finished file cannot stop the other's tests:
 #   hopperflow::render_base  render/*.cpp (context, image, text, draw, contour, movie);
 #                            core only: it draws Frames/fields handed to it
-#   hopperflow::render       render/plot/*.cpp + render/figures/*.cpp, linking render_base,
-#                            io and analysis
+#   hopperflow::render       render/plot/*.cpp + render/figures/*.cpp + render/movie/*.cpp
+#                            (run files -> movies), linking render_base, io and analysis
 # Files added under plot/ or figures/ are picked up by the glob without editing
 # this file (CONFIGURE_DEPENDS re-runs the glob at build time).
 file(GLOB HOPPER_RENDER_BASE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
@@ -16,7 +16,8 @@ target_link_libraries(hopperflow_render_base
   PRIVATE PkgConfig::OSMESA PkgConfig::FFMPEG PNG::PNG Freetype::Freetype Threads::Threads)
 
 file(GLOB HOPPER_RENDER_FIGURE_SOURCES CONFIGURE_DEPENDS
-  ${CMAKE_CURRENT_SOURCE_DIR}/plot/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/figures/*.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/plot/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/figures/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/movie/*.cpp)
 if(HOPPER_RENDER_FIGURE_SOURCES)
   add_library(hopperflow_render STATIC ${HOPPER_RENDER_FIGURE_SOURCES})
   target_link_libraries(hopperflow_render PUBLIC hopperflow_render_base hopperflow::io hopperflow::analysis

@@ -8,6 +8,14 @@ target_link_libraries(test_render PRIVATE hopperflow::render_base PkgConfig::FFM
 target_compile_options(test_render PRIVATE -Wno-missing-field-initializers)
 gtest_discover_tests(test_render DISCOVERY_TIMEOUT 60)
 
+# movie_*.cpp: `hopper render` end to end on synthetic run files (needs io + scene).
+file(GLOB HOPPER_MOVIE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/movie_*.cpp)
+add_executable(test_render_movie ${HOPPER_MOVIE_TESTS})
+target_link_libraries(test_render_movie PRIVATE hopperflow::render hopperflow::io hopperflow::scene PkgConfig::FFMPEG
+  GTest::gtest_main)
+target_compile_options(test_render_movie PRIVATE -Wno-missing-field-initializers)
+gtest_discover_tests(test_render_movie DISCOVERY_TIMEOUT 60)
+
 file(GLOB HOPPER_FIGURE_TESTS CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/plot_*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/figures_*.cpp)
 if(HOPPER_FIGURE_TESTS)

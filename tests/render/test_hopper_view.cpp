@@ -1,0 +1,84 @@
+// The movie frame on a synthetic hopper: disks land where the world->screen
+// map puts them, with the colormap colour of their value; the overlay tints
+// positive and negative regions differently; chains draw dark segments;
+// the frame keeps the hopper's aspect ratio and stays inside the image.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/error.h"
+#include "render/colormap.h"
+#include "render/hopper_view.h"
+
+using namespace hopperflow;
+using namespace hopperflow::render;
+
+namespace {
+SceneDesc small_hopper() {
+  SceneDesc s;
+  s.width = 10;
+  s.height = 30;
+  s.opening = 3;
+  return s;
+}
+}  // namespace
+
+TEST(HopperView, DisksAtTheirPlaceInTheirColour) {
+  GlContext gl(640, 480);
+  const SceneDesc scene = small_hopper();
+  HopperView view(gl, scene, {.disk_lo = 0, .disk_hi = 10});
+  const std::vector<Vec2> pos = {{2, 3}, {7, 20}, {5, 10}};
+  const std::vector<double> radius = {0.5, 0.6, 0.5};
+  const std::vector<double> value = {0, 10, 5};
+  Image img;
+  view.render({.time = 12.5, .position = pos, .radius = radius, .disk_value = value}, img);
+  // Aspect preserved: 10 x 30 world units -> scale() px per unit both ways.
+  const Vec2 a = view.to_screen({0, 0}), b = view.to_screen({10, 30});
+  EXPECT_NEAR((b.x - a.x) / (a.y - b.y), 10.0 / 30.0, 1e-9);
+  EXPECT_GT(a.y, b.y);  // y up in the world, down on screen
+  EXPECT_GE(b.y, 0);
+  EXPECT_LE(a.y, 480);
+  for (std::size_t i = 0; i < pos.size(); ++i) {
+    const Vec2 p = view.to_screen(pos[i]);
+    const Rgba8 want = colormap("viridis").rgba8(value[i], 0, 10);
+    const Rgba8 got = img.at(static_cast<int>(p.x), static_cast<int>(p.y));
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(got[c], want[c], 2) << "disk " << i << " channel " << c;
+  }
+  // Empty hopper interior is light grey, not disk-coloured.
+  const Vec2 empty = view.to_screen({8, 5});
+  EXPECT_GT(img.at(static_cast<int>(empty.x), static_cast<int>(empty.y))[0], 200);
+}
+
+TEST(HopperView, OverlayTintsBySignAndChainsAreDrawn) {
+  GlContext gl(480, 640);
+  const SceneDesc scene = small_hopper();
+  const FieldGrid grid = FieldGrid::make(2.0, scene.width, scene.height);
+  std::vector<double> field(grid.size());
+  for (int iy = 0; iy < grid.ny; ++iy)
+    for (int ix = 0; ix < grid.nx; ++ix) field[grid.index(ix, iy)] = grid.y_center(iy) < 15 ? -1.0 : 1.0;
+  HopperView view(gl, scene,
+                  {.disk_lo = 0, .disk_hi = 1, .overlay = true, .overlay_lo = -1, .overlay_hi = 1, .overlay_alpha = 0.6,
+                   .chains = true, .chain_max_weight = 1});
+  const std::vector<Vec2> pos = {{2, 25}, {8, 25}};
+  const std::vector<double> radius = {0.5, 0.5}, value = {1, 1};
+  const std::vector<ChainLink> links = {{0, 1, 1.0}};
+  Image img;
+  view.render({.time = 1, .position = pos, .radius = radius, .disk_value = value, .grid = &grid, .field = field,
+               .chains = links},
+              img);
+  const Vec2 low = view.to_screen({5, 5}), high = view.to_screen({5, 22});
+  const Rgba8 pl = img.at(static_cast<int>(low.x), static_cast<int>(low.y));
+  const Rgba8 ph = img.at(static_cast<int>(high.x), static_cast<int>(high.y));
+  EXPECT_GT(pl[2], pl[0] + 30);  // negative: blue
+  EXPECT_GT(ph[0], ph[2] + 30);  // positive: red
+  const Vec2 mid = view.to_screen({5, 25});  // on the chain segment between the two disks
+  const Rgba8 pm = img.at(static_cast<int>(mid.x), static_cast<int>(mid.y));
+  EXPECT_LT(pm[0] + pm[1] + pm[2], 150);
+}
+
+TEST(HopperView, BadStylesAreClearErrors) {
+  GlContext gl(64, 64);
+  const SceneDesc scene = small_hopper();
+  EXPECT_THROW(HopperView(gl, scene, {.disk_colormap = "jet"}), Error);
+  EXPECT_THROW(HopperView(gl, scene, {.disk_lo = 2, .disk_hi = 2}), Error);
+}
