@@ -93,7 +93,11 @@ class RunReaderImpl {
     std::ifstream(path_, std::ios::binary).read(sig, 8);
     if (std::memcmp(sig, "\x89HDF\r\n\x1a\n", 8) != 0)
       throw Error(fmt::format("{}: not a hopperflow run file (not an HDF5 file)", ctx_));
-    hid_t f = H5Fopen(path_.string().c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    // No file lock: a running `hopper run` holds one on its .part, and reading
+    // what it last flushed (every 50 frames) is the point of an unfinished file.
+    Handle fapl(H5Pcreate(H5P_FILE_ACCESS));
+    H5Pset_file_locking(fapl.get(), false, true);
+    hid_t f = H5Fopen(path_.string().c_str(), H5F_ACC_RDONLY, fapl.get());
     if (f < 0) {
       std::string why = h5::last_error();
       throw Error(fmt::format("{}: damaged or truncated HDF5 file, cannot open it{}", ctx_,

@@ -108,8 +108,10 @@ class RunWriterImpl {
       throw Error(fmt::format("{}: {} radii but {} species", ctx_, radius.size(), species.size()));
     prepare_path();
     Handle fcpl(H5Pcreate(H5P_FILE_CREATE));
-    file_ = Handle(h5::check(H5Fcreate(part_.string().c_str(), H5F_ACC_TRUNC, fcpl.get(), H5P_DEFAULT), ctx_,
-                             "cannot create run file"));
+    hid_t f = H5Fcreate(part_.string().c_str(), H5F_ACC_TRUNC, fcpl.get(), H5P_DEFAULT);
+    if (f < 0 && h5::last_error().find("lock") != std::string::npos)
+      throw Error(fmt::format("{}: is being written by another process (another hopper run with the same -o?)", ctx_));
+    file_ = Handle(h5::check(f, ctx_, "cannot create run file"));
     write_header(radius, species);
     create_elements();
     write_status(false, RunStatus{});

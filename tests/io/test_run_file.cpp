@@ -2,6 +2,7 @@
 // RunReader, and check refusal of damaged, foreign and truncated files.
 #include <gtest/gtest.h>
 #include <hdf5.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -190,24 +191,37 @@ TEST_F(RunFileTest, DestructorWithoutFinishLeavesIncompletePart) {
   EXPECT_EQ(r.frame_count(), 3);
 }
 
-TEST_F(RunFileTest, KilledWriterLeavesTheLastFlushReadable) {
+TEST_F(RunFileTest, RunningAndKilledWritersLeaveTheLastFlushReadable) {
   SceneDesc s = small_scene("");
   fs::path p = dir_ / "killed.h5";
+  int ready[2];
+  ASSERT_EQ(pipe(ready), 0);
   pid_t pid = fork();
   ASSERT_GE(pid, 0);
-  if (pid == 0) {  // child: write 75 frames and die without closing anything
+  if (pid == 0) {  // child: write 75 frames, say so, and wait to be killed with the file open
     io::RunWriter w(p, s, testdata::synthetic_radius(s), testdata::synthetic_species(s));
     for (int k = 0; k < 75; ++k) w.append(synthetic_frame(s, k));
+    char c = 1;
+    if (write(ready[1], &c, 1) != 1) _exit(1);
+    pause();
     _exit(0);
   }
-  int status = 0;
-  waitpid(pid, &status, 0);
-  ASSERT_TRUE(WIFEXITED(status));
-  io::RunReader r(p.string() + ".part");
-  EXPECT_FALSE(r.status().complete);
-  EXPECT_EQ(r.status().frames, 50);  // the writer flushes every 50 frames
-  EXPECT_GE(r.frame_count(), 50);
-  EXPECT_EQ(r.read_collisions(49), synthetic_frame(s, 49).collisions);
+  char c = 0;
+  ASSERT_EQ(read(ready[0], &c, 1), 1);
+  fs::path part = p.string() + ".part";
+  for (bool killed : {false, true}) {
+    if (killed) {
+      kill(pid, SIGKILL);
+      waitpid(pid, nullptr, 0);
+    }
+    io::RunReader r(part);  // while the writer holds the file, then after it died
+    EXPECT_FALSE(r.status().complete);
+    EXPECT_EQ(r.status().frames, 50);  // the writer flushes every 50 frames
+    EXPECT_EQ(r.frame_count(), 50);
+    EXPECT_EQ(r.read_collisions(49), synthetic_frame(s, 49).collisions);
+    EXPECT_EQ(r.read_pairs(48), synthetic_frame(s, 48).pairs);
+  }
+  close(ready[0]), close(ready[1]);
 }
 
 TEST_F(RunFileTest, TruncatedFileIsRefused) {
