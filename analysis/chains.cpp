@@ -120,7 +120,7 @@ void ChainAccumulator::add(const ChainWindow& w, double time, std::span<const Ve
     ++stats_.size_histogram[s];
     largest = std::max(largest, s);
     if (s >= 2) members.insert(members.end(), c.begin(), c.end());
-    if (s >= 3 && !positions.empty()) {
+    if (s >= 3 && positions.size() == member_.size()) {
       std::vector<Vec2> pts;
       for (auto id : c) pts.push_back(positions[id]);
       if (auto a = chain_stress_angle(pts, stress)) {

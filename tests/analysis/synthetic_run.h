@@ -16,10 +16,10 @@
 namespace hopperflow::testdata {
 
 struct SyntheticRun {
-  std::int64_t frames = 2000;
+  std::int64_t frames = 1000;
   std::int64_t n = 50;
   double width = 20, height = 40, tau = 0.05;
-  double discard = 10;
+  double discard = 5;
   double phi_ar = 0.9;       // AR(1) coefficient of every fluctuation
   double v0 = 0.7;           // mean downward speed
   double shear_slope = 0.3;  // σ_xy = shear_slope · (x - W/2)

@@ -10,6 +10,7 @@
 
 #include "analysis/correlation.h"
 #include "analysis/results.h"
+#include "core/error.h"
 #include "io/run_reader.h"
 #include "synthetic.h"
 #include "synthetic_run.h"
@@ -32,6 +33,13 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
 TEST(PaperSize, AnalysisUnderTenSecondsAndTwoGiB) {
   const char* env = std::getenv("HOPPER_PAPER_SIZE_RUN");
   const fs::path path = env ? fs::path(env) : fs::path("/dev/shm/hopper_paper_size_synthetic.h5");
+  if (fs::exists(path)) {  // a file from an older run-file format is rewritten
+    try {
+      io::RunReader probe(path);
+    } catch (const Error&) {
+      fs::remove(path);
+    }
+  }
   if (!fs::exists(path)) {
     testdata::SyntheticRun s;
     s.frames = 20000;

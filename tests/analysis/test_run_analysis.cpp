@@ -26,8 +26,6 @@ class RunAnalysisTest : public ::testing::Test {
     dir_ = base / fmt::format("hopper_analysis_test_{}", ::getpid());
     fs::create_directories(dir_);
     testdata::write_synthetic_run(dir_ / "a.h5", spec_);
-    testdata::SyntheticRun other = spec_;
-    testdata::write_synthetic_run(dir_ / "b.h5", other, 2);
   }
   static void TearDownTestSuite() { fs::remove_all(dir_); }
   static inline fs::path dir_;
@@ -131,6 +129,7 @@ int run_cli(std::vector<std::string> args) {
 
 TEST_F(RunAnalysisTest, CliWritesTablesAndSummary) {
   const fs::path out = dir_ / "tables";
+  testdata::write_synthetic_run(dir_ / "b.h5", spec_, 2);  // a second seed of the same opening
   ASSERT_EQ(run_cli({(dir_ / "a.h5").string(), (dir_ / "b.h5").string(), "-o", out.string(), "-q"}), 0);
   for (const char* t : {"runs.csv", "fields.csv", "autocorrelation.csv", "timescales.csv", "spatial_correlation.csv",
                         "lengths.csv", "momentum_balance.csv", "chains.csv", "chain_sizes.csv", "chain_orientation.csv",
