@@ -39,7 +39,11 @@ BatchResult analyze_files(const std::vector<std::string>& files, const AnalysisO
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (log) log(fmt::format("analysed {} ({} frames) in {:.2f} s", file, runs.back().frames, secs));
   }
-  if (runs.empty()) throw Error(fmt::format("none of the {} run files could be analysed", files.size()));
+  if (runs.empty()) {
+    std::string why;
+    for (const auto& [file, message] : out.failed) why += "\n  " + message;
+    throw Error(fmt::format("none of the {} run files could be analysed:{}", files.size(), why));
+  }
   out.sweep = analyze_sweep(std::move(runs));
   return out;
 }
