@@ -49,11 +49,15 @@ class CellGrid {
   int ix(int cell) const { return cell % nx_; }
   int iy(int cell) const { return cell / nx_; }
 
+  // Cell of a point. Along a periodic direction the point is first wrapped
+  // into [0, L); the index is then clamped, never wrapped, so a point at
+  // L - ulp (x / cw rounding up to nx) lands in the last cell, next to where
+  // it is, not in the first one (whose neighbour images would be a period off).
   int cell_of(double x, double y) const {
-    int i = static_cast<int>(std::floor(x / cw_));
-    int j = static_cast<int>(std::floor(y / ch_));
-    i = periodic_x_ ? ((i % nx_) + nx_) % nx_ : std::clamp(i, 0, nx_ - 1);
-    j = periodic_y_ ? ((j % ny_) + ny_) % ny_ : std::clamp(j, 0, ny_ - 1);
+    if (periodic_x_) x -= width_ * std::floor(x / width_);
+    if (periodic_y_) y -= height_ * std::floor(y / height_);
+    const int i = std::clamp(static_cast<int>(std::floor(x / cw_)), 0, nx_ - 1);
+    const int j = std::clamp(static_cast<int>(std::floor(y / ch_)), 0, ny_ - 1);
     return j * nx_ + i;
   }
 

@@ -142,6 +142,11 @@ InitialState make_initial_state(const SceneDesc& s, Rng& rng) {
     if (sites.size() < n)
       throw Error(fmt::format("{} (the triangular lattice holds {})", describe(s), sites.size()));
     sites.resize(n);
+    if (s.periodic_y) {
+      // Random sites, but ids in row-major order: neighbours in space are
+      // neighbours in memory (cache locality at large N).
+      std::sort(sites.begin(), sites.end(), [](Vec2 a, Vec2 b) { return a.y != b.y ? a.y < b.y : a.x < b.x; });
+    }
     st.position = std::move(sites);
   } else {
     std::vector<double> radius(n);

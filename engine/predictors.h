@@ -20,6 +20,10 @@ inline constexpr double kNever = std::numeric_limits<double>::infinity();
 //
 //   first_downward_crossing(1.0, 0.0, -2.0)   // -> 1.0 (free fall from height 1, g = 2)
 inline double first_downward_crossing(double h0, double v, double a) {
+  if (a == 0.0) {  // straight line (no acceleration along this direction): same result, no sqrt
+    if (v >= 0.0) return kNever;
+    return h0 <= 0.0 ? 0.0 : h0 / -v;
+  }
   if (h0 <= 0.0) {
     // Touching or overlapping by round-off.
     if (v < 0.0) return 0.0;                 // moving in: contact now

@@ -338,7 +338,10 @@ void SimulationImpl::predict(std::uint32_t i) {
   // Disk–disk: the 3 x 3 cell neighbourhood (precomputed, with periodic image
   // shifts). Equal accelerations cancel: relative motion is a straight line,
   // computed from the reference-time trajectories without any gravity term.
-  const double rx = d.x + d.vx * s_, ry = d.y + d.vy * s_;
+  // Locals so the compiler need not reload members after every store.
+  const double s = s_, dr_i = d.r, dvx_i = d.vx, dvy_i = d.vy;
+  const double rx = d.x + d.vx * s, ry = d.y + d.vy * s;
+  const Disk* disks = disks_.data();
   const CellNeighbours& nb = neighbours_[d.cell];
   for (int q = 0; q < nb.n; ++q) {
     const int c = nb.cell[q];
@@ -348,13 +351,13 @@ void SimulationImpl::predict(std::uint32_t i) {
     for (std::uint32_t k = 0; k < count; ++k) {
       const std::uint32_t j = members[k];
       if (j == i) continue;
-      const Disk& o = disks_[j];
-      const double dvx = o.vx - d.vx, dvy = o.vy - d.vy;
-      const double drx = o.x + o.vx * s_ + shift_x;
-      const double dry = o.y + o.vy * s_ + shift_y;
+      const Disk& o = disks[j];
+      const double dvx = o.vx - dvx_i, dvy = o.vy - dvy_i;
+      const double drx = o.x + o.vx * s + shift_x;
+      const double dry = o.y + o.vy * s + shift_y;
       const double b = drx * dvx + dry * dvy;
       if (b >= 0.0) continue;  // receding
-      const double sigma = d.r + o.r;
+      const double sigma = dr_i + o.r;
       const double c2 = drx * drx + dry * dry - sigma * sigma;
       // The contact time is at least c2 / (-2 b): skip the sqrt and division
       // for candidates that cannot beat the best event found so far.

@@ -32,11 +32,17 @@ double kinetic(const Simulation& sim) { return sim.diagnostics().kinetic_energy;
 }  // namespace
 
 TEST(Simulation, ElasticGasConservesEnergyAndMomentum) {
-  SceneDesc s = elastic_gas(500, 0.60, 1e9);
+  // N = 3000 at 0.70 puts half the lattice sites exactly on cell boundaries
+  // and some at x = L - ulp (a regression: such disks once got the wrong cell).
+  SceneDesc s = elastic_gas(3000, 0.70, 1e9);
   Simulation sim(s);
   const double e0 = kinetic(sim);
-  double t = 0;
-  while (sim.diagnostics().collisions < 1'000'000) sim.run_until(t += 5.0, {});
+  double t = 0, worst = -1;
+  while (sim.diagnostics().collisions < 1'000'000) {
+    sim.run_until(t += 0.5, {});
+    worst = std::max(worst, sim.max_overlap());
+  }
+  EXPECT_LT(worst, 1e-9);
   const double e1 = kinetic(sim);
   EXPECT_LT(std::abs(e1 - e0) / e0, 1e-11) << "e0 " << e0 << " e1 " << e1;
   EXPECT_GT(sim.diagnostics().collisions, 1'000'000u);
