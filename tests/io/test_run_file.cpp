@@ -224,6 +224,18 @@ TEST_F(RunFileTest, RunningAndKilledWritersLeaveTheLastFlushReadable) {
   close(ready[0]), close(ready[1]);
 }
 
+TEST_F(RunFileTest, RunStoppedBeforeItsFirstFrameIsReadableAndEmpty) {
+  SceneDesc s = small_scene();
+  fs::path p = write_run("empty.h5", 0, false, s);
+  io::RunReader r(p.string() + ".part");
+  EXPECT_FALSE(r.status().complete);
+  EXPECT_EQ(r.frame_count(), 0);
+  EXPECT_TRUE(r.trajectory_frames().empty());
+  EXPECT_TRUE(r.read_series("exits").empty());
+  EXPECT_TRUE(r.read_field("vy", 0, 0).empty());
+  EXPECT_THROW(r.read_collisions(0), Error);
+}
+
 TEST_F(RunFileTest, TruncatedFileIsRefused) {
   SceneDesc s = small_scene();
   fs::path p = write_run("cut.h5", 30, true, s);
