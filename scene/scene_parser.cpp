@@ -99,16 +99,22 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
 
 // " (did you mean 'x'?)" for the closest known key, if it is close enough.
 std::string suggestion(std::string_view key) {
+  auto last = [](std::string_view k) { return k.substr(k.rfind('.') + 1); };
   std::string_view best;
+  bool best_is_table = false;
   std::size_t best_d = 1000;
-  for (const auto& s : kKeys) {
-    std::size_t d = edit_distance(key, s.key);
+  auto consider = [&](std::string_view candidate, bool is_table) {
+    std::size_t d = edit_distance(key, candidate);
     // Same last component in another table also counts as close ("run.opening").
-    auto last = [](std::string_view k) { return k.substr(k.rfind('.') + 1); };
-    if (last(key) == last(s.key)) d = std::min<std::size_t>(d, 2);
-    if (d < best_d) best_d = d, best = s.key;
+    if (!is_table && last(key) == last(candidate)) d = std::min<std::size_t>(d, 2);
+    if (d < best_d) best_d = d, best = candidate, best_is_table = is_table;
+  };
+  for (const auto& s : kKeys) {
+    consider(s.key, false);
+    if (auto dot = s.key.find('.'); dot != std::string_view::npos) consider(s.key.substr(0, dot), true);
   }
   if (best.empty() || best_d > std::max<std::size_t>(2, key.size() / 3)) return "";
+  if (best_is_table) return fmt::format(" (did you mean [{}]?)", best);
   std::string hint = fmt::format(" (did you mean '{}'?", best);
   if (best.find('.') == std::string_view::npos && key.find('.') != std::string_view::npos)
     hint += " top-level keys must come before the first [table]";

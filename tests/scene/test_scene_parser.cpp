@@ -197,7 +197,11 @@ INSTANTIATE_TEST_SUITE_P(
         ErrorCase{"unknown key, other table", "version = 1\n[run]\nopening = 4\n",
                   "x.toml:3: unknown key 'run.opening' (did you mean 'hopper.opening'?)"},
         ErrorCase{"unknown table", "version = 1\n[hoper]\nopening = 4\n",
-                  "x.toml:2: unknown key 'hoper'"},
+                  "x.toml:2: unknown key 'hoper' (did you mean [hopper]?)"},
+        ErrorCase{"no suggestion when nothing is close", "version = 1\n[zzzzzzzz]\nq = 4\n",
+                  "x.toml:2: unknown key 'zzzzzzzz'"},
+        ErrorCase{"table key at top level", "version = 1\nopening = 4\n",
+                  "x.toml:2: unknown key 'opening' (did you mean 'hopper.opening'?)"},
         ErrorCase{"top-level key after a table", "version = 1\n[run]\nseed = 2\ngravity = [0, 0]\n",
                   "x.toml:4: unknown key 'run.gravity' (did you mean 'gravity'? top-level keys must come before the "
                   "first [table])"},
