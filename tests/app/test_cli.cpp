@@ -138,7 +138,16 @@ TEST_F(Cli, SigintLeavesReadableIncompletePartAndKeepsOldFile) {
   fs::path part = out.string() + ".part";
   for (int i = 0; i < 200 && !fs::exists(part); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
   ASSERT_TRUE(fs::exists(part));
-  std::this_thread::sleep_for(std::chrono::seconds(2));  // let it finish some frames
+  // Wait for the first flush (50 frames), read while the run is going.
+  std::int64_t flushed = 0;
+  for (int i = 0; i < 600 && flushed < 50; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    try {
+      flushed = io::RunReader(part).frame_count();
+    } catch (const std::exception&) {  // caught mid-flush: try again
+    }
+  }
+  EXPECT_GE(flushed, 50);
   kill(pid, SIGINT);
   int status = 0;
   waitpid(pid, &status, 0);
@@ -150,7 +159,7 @@ TEST_F(Cli, SigintLeavesReadableIncompletePartAndKeepsOldFile) {
   EXPECT_EQ(old, "an earlier result");
   io::RunReader r(part);
   EXPECT_FALSE(r.status().complete);
-  EXPECT_GT(r.frame_count(), 0);
+  EXPECT_GE(r.frame_count(), flushed);
   EXPECT_EQ(r.status().frames, r.frame_count());
   EXPECT_NEAR(r.status().sim_time, r.frame_count() * 0.05, 1e-9);
   Result info = sh(fmt::format("info {} --json", part.string()));
