@@ -47,10 +47,14 @@ int run_self(const std::vector<std::string>& args) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : 1;
 }
 
-bool complete_run_exists(const fs::path& p) {
+// True if `p` is a complete run of this opening, seed and duration (0 = any).
+bool complete_run_exists(const fs::path& p, double opening, std::uint64_t seed, double duration) {
   if (!fs::exists(p)) return false;
   try {
-    return io::RunReader(p).status().complete;
+    io::RunReader run(p);
+    const SceneDesc& s = run.scene();
+    return run.status().complete && s.opening == opening && s.seed == seed &&
+           (duration <= 0 || s.duration == duration);
   } catch (const Error&) {
     return false;  // damaged or foreign: run it again
   }
@@ -65,7 +69,7 @@ void reproduce(const ReproduceOptions& opt) {
     for (std::uint64_t seed : opt.seeds) {
       fs::path out = runs / fmt::format("A{:g}_seed{}.h5", a, seed);
       files.push_back(out.string());
-      if (complete_run_exists(out)) {
+      if (complete_run_exists(out, a, seed, opt.duration)) {
         fmt::print(stderr, "hopper reproduce: {} is complete, skipping\n", out.string());
         continue;
       }
