@@ -211,10 +211,10 @@ TEST_F(Cli, ReproduceRunsTheSweepAndSkipsFinishedRuns) {
   EXPECT_NE(second.output.find("A3_seed1.h5 is complete, skipping"), std::string::npos) << second.output;
   EXPECT_EQ(second.output.find("hopper run "), std::string::npos) << second.output;
   // A different duration is a different run: not skipped.
-  Result third = sh(fmt::format("reproduce --scene {} --openings 3 --duration 1 --quiet -o {}", scene.string(),
+  Result third = sh(fmt::format("reproduce --scene {} --openings 3 --duration 3 --quiet -o {}", scene.string(),
                                 out.string()));
   ASSERT_EQ(third.status, 0) << third.output;
-  EXPECT_EQ(io::RunReader(out / "runs" / "A3_seed1.h5").frame_count(), 20);
+  EXPECT_EQ(io::RunReader(out / "runs" / "A3_seed1.h5").frame_count(), 60);
 }
 
 }  // namespace
