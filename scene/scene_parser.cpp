@@ -271,30 +271,19 @@ class SceneReader {
     if (!std::isfinite(out)) fail(key, "must be a finite number");
     return true;
   }
-  bool get_int(std::string_view key, std::int64_t& out) const {
+  // Integers, booleans and strings must have exactly their TOML type.
+  template <class T>
+  bool get_exact(std::string_view key, T& out) const {
     const toml::node* n = node_of(key);
     if (!n) return false;
-    auto i = n->value_exact<std::int64_t>();
-    if (!i) wrong_type(key);
-    out = *i;
+    auto v = n->value_exact<T>();
+    if (!v) wrong_type(key);
+    out = *v;
     return true;
   }
-  bool get_bool(std::string_view key, bool& out) const {
-    const toml::node* n = node_of(key);
-    if (!n) return false;
-    auto b = n->value_exact<bool>();
-    if (!b) wrong_type(key);
-    out = *b;
-    return true;
-  }
-  bool get_string(std::string_view key, std::string& out) const {
-    const toml::node* n = node_of(key);
-    if (!n) return false;
-    auto str = n->value_exact<std::string>();
-    if (!str) wrong_type(key);
-    out = *str;
-    return true;
-  }
+  bool get_int(std::string_view key, std::int64_t& out) const { return get_exact(key, out); }
+  bool get_bool(std::string_view key, bool& out) const { return get_exact(key, out); }
+  bool get_string(std::string_view key, std::string& out) const { return get_exact(key, out); }
   bool get_floats(std::string_view key, std::vector<double>& out) const {
     const toml::node* n = node_of(key);
     if (!n) return false;
