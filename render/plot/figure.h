@@ -90,8 +90,8 @@ struct Figure {
 struct RenderOptions {
   int width = 1200;             // px of a line-plot figure
   double font_px = 28;          // tick-label font size; other sizes scale with it
-  double line_px = 3.5;         // series line width
-  double marker_px = 17;        // marker diameter
+  double line_px = 3.5;         // series line width [px] (not scaled with font_px)
+  double marker_px = 17;        // marker diameter [px] (not scaled with font_px)
   int map_panel_width = 600;    // px per map panel
   double aspect = 0.75;         // plot-box height / width for line plots
 };

@@ -280,7 +280,7 @@ FigureLayout layout_figure(const Figure& fig, const RenderOptions& opt, const Te
   for (int attempt = 0;; ++attempt) {
     FigureLayout lay = layout_once(f, opt, m);
     bool changed = false;
-    for (std::size_t i = 0; i < f.panels.size() && attempt < 3; ++i) {
+    for (std::size_t i = 0; i < f.panels.size() && attempt < 1; ++i) {
       Axes& ax = f.panels[i];
       const PanelLayout& p = lay.panels[i];
       if (!p.has_legend || p.legend_hits == 0 || ax.y.max || ax.legend != LegendPlace::Best) continue;

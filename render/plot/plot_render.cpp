@@ -113,7 +113,9 @@ class Painter {
   void path(const std::vector<Vec2>& pts, double width, Color color, Line style, const Rect& clip) {
     shapes();
     if (style == Line::None) return;
-    double dash = u(16), gap = u(10), phase = 0;
+    double dash = u(16), gap = u(10);
+    bool on = true;          // dash pattern state, carried across the segments
+    double remaining = dash;
     for (std::size_t i = 1; i < pts.size(); ++i) {
       Vec2 a = pts[i - 1], b = pts[i];
       if (!clip_segment(a, b, clip)) continue;
@@ -122,21 +124,19 @@ class Painter {
         continue;
       }
       double len = norm(b - a);
-      if (len <= 0) continue;
+      if (!(len > 0)) continue;
       Vec2 dir = (1.0 / len) * (b - a);
-      double s = 0;
-      while (s < len) {
-        double period = dash + gap;
-        double in = std::fmod(phase, period);
-        if (in < dash) {
-          double e = std::min(len, s + dash - in);
-          c_.line(a + s * dir, a + e * dir, width, color);
-          phase += e - s;
-          s = e;
+      double pos = 0;
+      while (pos < len) {
+        double step = std::min(remaining, len - pos);
+        if (on) c_.line(a + pos * dir, a + (pos + step) * dir, width, color);
+        pos += step;
+        remaining -= step;
+        if (remaining <= 1e-9) {
+          on = !on;
+          remaining = on ? dash : gap;
         } else {
-          double e = std::min(len, s + period - in);
-          phase += e - s;
-          s = e;
+          break;  // segment used up inside the current dash or gap
         }
       }
     }
@@ -177,7 +177,7 @@ class Painter {
   void series(const Series& s, const PanelLayout& p) {
     shapes();
     std::size_t n = std::min(s.x.size(), s.y.size());
-    double lw = s.kind == SeriesKind::Fit ? u(opt_.line_px * 0.8) : u(opt_.line_px);
+    double lw = s.kind == SeriesKind::Fit ? opt_.line_px * 0.8 : opt_.line_px;
     // Error bars first, under the markers.
     for (std::size_t i = 0; i < n && i < s.yerr.size(); ++i) {
       double e = s.yerr[i];
@@ -212,7 +212,7 @@ class Painter {
     if (s.style.marker == Marker::None) return;
     for (std::size_t i = 0; i < n; ++i)
       if (p.x.in_range(s.x[i]) && p.y.in_range(s.y[i]))
-        marker({p.x.to_px(s.x[i]), p.y.to_px(s.y[i])}, s.style.marker, u(opt_.marker_px), s.style.color,
+        marker({p.x.to_px(s.x[i]), p.y.to_px(s.y[i])}, s.style.marker, opt_.marker_px, s.style.color,
                s.style.filled);
   }
 
@@ -343,10 +343,10 @@ class Painter {
       const Series& s = ax.series[e.series];
       double y = e.sample.y + e.sample.h / 2;
       if (s.style.line != Line::None)
-        path({{e.sample.x, y}, {e.sample.right(), y}}, u(opt_.line_px), s.style.color, s.style.line,
+        path({{e.sample.x, y}, {e.sample.right(), y}}, opt_.line_px, s.style.color, s.style.line,
              {e.sample.x - 1, e.sample.y, e.sample.w + 2, e.sample.h});
       if (s.style.marker != Marker::None)
-        marker({e.sample.x + e.sample.w / 2, y}, s.style.marker, u(opt_.marker_px), s.style.color, s.style.filled);
+        marker({e.sample.x + e.sample.w / 2, y}, s.style.marker, opt_.marker_px, s.style.color, s.style.filled);
       text(e.label);
     }
   }
