@@ -62,10 +62,13 @@ void run_render(RenderArgs& a) {
   if (tty) fmt::print(stderr, "\n");
   if (!a.quiet)
     fmt::print(
-        "hopper render: wrote {} ({} frames, t = {} .. {}, {:.1f} s at {} fps; {:.1f} frames/s rendered+encoded in "
-        "{:.1f} s; disk colour range {:.4g} .. {:.4g}{}; renderer {})\n",
+        "hopper render: wrote {} ({} frames, t = {:g} .. {:g}, {:.1f} s at {} fps)\n"
+        "  {:.1f} frames/s rendered+encoded ({:.1f} s: read {:.1f} s, draw {:.1f} s, waiting for the encoder {:.1f} s; "
+        "{:.1f} ms CPU per frame, all threads)\n"
+        "  disk colour range {:.4g} .. {:.4g} collisions per unit time{}; renderer {}\n",
         a.output, rep.frames, rep.t0, rep.t1, rep.frames / double(m.fps), m.fps, rep.frames_per_second,
-        rep.wall_seconds, rep.color_lo, rep.color_hi,
+        rep.wall_seconds, rep.read_seconds, rep.draw_seconds, rep.queue_seconds, 1e3 * rep.cpu_seconds / rep.frames,
+        rep.color_lo, rep.color_hi,
         m.overlay.empty() ? std::string() : fmt::format(", {} range {:.4g} .. {:.4g}", m.overlay, rep.overlay_lo, rep.overlay_hi),
         rep.renderer);
 }

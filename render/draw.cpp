@@ -21,7 +21,7 @@ struct Vertex {
   float kind;
 };
 
-enum Kind : int { kSolid = 0, kLine = 1, kDisk = 2, kGlyph = 3, kImage = 4, kRing = 5 };
+enum Kind : int { kSolid = 0, kLine = 1, kDisk = 2, kGlyph = 3, kImage = 4, kRing = 5, kEdgedDisk = 6 };
 
 constexpr const char* kVertex = R"(#version 330 core
 layout(location = 0) in vec2 pos;
@@ -44,6 +44,7 @@ void main() {
 //   line:  aux = (along, across, half_length, half_width)
 //   disk:  aux = (dx, dy, radius, -)
 //   ring:  aux = (dx, dy, outer, inner)
+//   edged disk: aux = (dx, dy, radius, edge width); the edge is the fill darkened to 60 %
 //   glyph: aux = (u, v) in the R8 atlas; image: aux = (u, v) in an RGBA texture
 constexpr const char* kFragment = R"(#version 330 core
 in vec4 v_color;
@@ -65,6 +66,10 @@ void main() {
   } else if (v_kind == 5) {
     float d = length(v_aux.xy);
     cov = clamp(v_aux.z - d + 0.5, 0.0, 1.0) * clamp(d - v_aux.w + 0.5, 0.0, 1.0);
+  } else if (v_kind == 6) {
+    float d = length(v_aux.xy);
+    cov = clamp(v_aux.z - d + 0.5, 0.0, 1.0);
+    c.rgb *= mix(1.0, 0.6, clamp(d - (v_aux.z - v_aux.w) + 0.5, 0.0, 1.0));
   }
   if (cov <= 0.0) discard;
   frag = vec4(c.rgb, c.a * cov);
@@ -240,6 +245,18 @@ void Canvas::circle(Vec2 c, double r, Color color) {
           Impl::vert({c.x + e, c.y - e}, color, fe, -fe, rr, 0, kDisk),
           Impl::vert({c.x + e, c.y + e}, color, fe, fe, rr, 0, kDisk),
           Impl::vert({c.x - e, c.y + e}, color, -fe, fe, rr, 0, kDisk)});
+}
+
+void Canvas::circle_with_edge(Vec2 c, double r, double edge_width, Color color) {
+  if (!(r > 0)) return;
+  auto& m = *impl_;
+  m.use_texture(0);
+  const double e = r + 1.0;
+  const float rr = static_cast<float>(r), fe = static_cast<float>(e), ew = static_cast<float>(edge_width);
+  m.quad({Impl::vert({c.x - e, c.y - e}, color, -fe, -fe, rr, ew, kEdgedDisk),
+          Impl::vert({c.x + e, c.y - e}, color, fe, -fe, rr, ew, kEdgedDisk),
+          Impl::vert({c.x + e, c.y + e}, color, fe, fe, rr, ew, kEdgedDisk),
+          Impl::vert({c.x - e, c.y + e}, color, -fe, fe, rr, ew, kEdgedDisk)});
 }
 
 void Canvas::circle_outline(Vec2 c, double r, double width, Color color) {

@@ -41,6 +41,9 @@ class Canvas {
   void clear(Color color);
   // Filled disk of radius r (px) at centre c.
   void circle(Vec2 c, double r, Color color);
+  // Filled disk whose outer `edge_width` pixels are the fill darkened to 60 %
+  // (one pass: cheaper than circle() + circle_outline()).
+  void circle_with_edge(Vec2 c, double r, double edge_width, Color color);
   // Ring between radii r - width/2 and r + width/2.
   void circle_outline(Vec2 c, double r, double width, Color color);
   // Segment a–b of the given width (px) with square ends extended by width/2.

@@ -17,7 +17,8 @@ struct GlContext::Impl {
   int width = 0, height = 0, samples = 1;
   OSMesaContext ctx = nullptr;
   std::vector<std::uint8_t> buffer;  // OSMesa's colour buffer, bottom-up rows
-  GLuint msaa_fbo = 0, msaa_color = 0;
+  GLuint msaa_fbo = 0, msaa_color = 0;  // multisampled target (samples > 1)
+  GLuint fbo = 0, color = 0;            // single-sample target, read back by read_pixels
   std::string renderer, version;
 };
 
@@ -71,6 +72,16 @@ GlContext::GlContext(int width, int height, GlOptions options) : impl_(std::make
     glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
     m.samples = std::min(options.samples, static_cast<int>(max_samples));
   }
+  // Draw into our own framebuffer objects: reading them back is a plain copy,
+  // while OSMesa's window framebuffer is copied out on every glFinish.
+  glGenFramebuffers(1, &m.fbo);
+  glGenRenderbuffers(1, &m.color);
+  glBindRenderbuffer(GL_RENDERBUFFER, m.color);
+  glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, width, height);
+  glBindFramebuffer(GL_FRAMEBUFFER, m.fbo);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, m.color);
+  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+    throw Error("GL context: framebuffer is incomplete");
   if (m.samples > 1) {
     glGenFramebuffers(1, &m.msaa_fbo);
     glGenRenderbuffers(1, &m.msaa_color);
@@ -90,6 +101,8 @@ GlContext::~GlContext() {
   make_current();
   if (impl_->msaa_fbo) glDeleteFramebuffers(1, &impl_->msaa_fbo);
   if (impl_->msaa_color) glDeleteRenderbuffers(1, &impl_->msaa_color);
+  glDeleteFramebuffers(1, &impl_->fbo);
+  glDeleteRenderbuffers(1, &impl_->color);
   OSMesaDestroyContext(impl_->ctx);
 }
 
@@ -104,7 +117,9 @@ void GlContext::make_current() {
     throw Error("GL context: OSMesaMakeCurrent failed");
 }
 
-void GlContext::bind_draw_framebuffer() { glBindFramebuffer(GL_FRAMEBUFFER, impl_->msaa_fbo); }
+void GlContext::bind_draw_framebuffer() {
+  glBindFramebuffer(GL_FRAMEBUFFER, impl_->msaa_fbo ? impl_->msaa_fbo : impl_->fbo);
+}
 
 Image GlContext::read_pixels() {
   Image img;
@@ -114,17 +129,17 @@ Image GlContext::read_pixels() {
 
 void GlContext::read_pixels(Image& into) {
   auto& m = *impl_;
-  if (m.msaa_fbo) {
+  if (m.msaa_fbo) {  // resolve
     glBindFramebuffer(GL_READ_FRAMEBUFFER, m.msaa_fbo);
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, m.fbo);
     glBlitFramebuffer(0, 0, m.width, m.height, 0, 0, m.width, m.height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
   }
-  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  glBindFramebuffer(GL_FRAMEBUFFER, m.fbo);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   glReadPixels(0, 0, m.width, m.height, GL_RGBA, GL_UNSIGNED_BYTE, m.buffer.data());
   if (into.width != m.width || into.height != m.height) into = Image(m.width, m.height);
   const std::size_t row = static_cast<std::size_t>(m.width) * 4;
-  for (int y = 0; y < m.height; ++y)
+  for (int y = 0; y < m.height; ++y)  // GL rows are bottom-up
     std::memcpy(&into.pixels[static_cast<std::size_t>(y) * row], &m.buffer[static_cast<std::size_t>(m.height - 1 - y) * row], row);
   bind_draw_framebuffer();
 }

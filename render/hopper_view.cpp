@@ -173,14 +173,10 @@ struct HopperView::Impl {
     canvas.clear({1, 1, 1, 1});
     draw_container();
     const std::size_t n = std::min({f.position.size(), f.radius.size(), f.disk_value.size()});
-    const double ring = std::max(0.8, 0.07 * s);
-    const Color edge{0.1f, 0.1f, 0.1f, 0.45f};
+    const double edge = std::max(0.8, 0.07 * s);
     for (std::size_t i = 0; i < n; ++i) {
-      const Vec2 c = screen(f.position[i]);
-      const double r = s * f.radius[i];
       const double t = (f.disk_value[i] - style.disk_lo) / (style.disk_hi - style.disk_lo);
-      canvas.circle(c, r, to_color((*disk_map)(t)));
-      canvas.circle_outline(c, r - 0.5 * ring, ring, edge);
+      canvas.circle_with_edge(screen(f.position[i]), s * f.radius[i], edge, to_color((*disk_map)(t)));
     }
     if (style.overlay) draw_overlay(f);
     if (style.chains) draw_chains(f);

@@ -108,7 +108,7 @@ struct VideoEncoder::Impl {
     rc = av_frame_get_buffer(frame, 0);
     if (rc < 0) fail("cannot allocate a frame", rc);
     sws = sws_getContext(opt.width, opt.height, AV_PIX_FMT_RGBA, opt.width, opt.height, AV_PIX_FMT_YUV420P,
-                         SWS_BILINEAR | SWS_ACCURATE_RND, nullptr, nullptr, nullptr);
+                         SWS_BILINEAR, nullptr, nullptr, nullptr);
     if (!sws) fail("cannot create the RGBA -> YUV converter");
     // Full-range RGB in, BT.709 limited-range YUV out: the matrix the stream is tagged with.
     sws_setColorspaceDetails(sws, sws_getCoefficients(SWS_CS_ITU709), 1, sws_getCoefficients(SWS_CS_ITU709), 0, 0,

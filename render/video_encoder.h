@@ -43,7 +43,7 @@ struct VideoOptions {
   int fps = 25;
   Codec codec = Codec::H264;
   int crf = 20;                      // h264 constant rate factor (0..51, lower = better); mpeg4: q = crf/6 (2..31)
-  std::string preset = "veryfast";   // x264 preset
+  std::string preset = "superfast";  // x264 preset (superfast: ~20 ms CPU per 1080p frame incl. RGB->YUV)
   int threads = 0;                   // encoder threads (0 = codec default)
 };
 

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <fmt/core.h>
+#include <ctime>
 #include <numeric>
 
 #include "analysis/chains.h"
@@ -41,6 +42,12 @@ double percentile(std::vector<double>& v, double p) {
 }
 
 int even(int v) { return v + (v & 1); }
+
+double process_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 
 // Everything one movie needs from the run, frame by frame.
 class MovieData {
@@ -142,8 +149,9 @@ class MovieData {
     return links;
   }
 
-  // Running mean of the overlay field around movie frame k (NaN: no disks).
-  std::vector<double> overlay(std::int64_t k) const {
+  // Running mean of the overlay field around movie frame k (NaN: no disks);
+  // `mean_count`, if given, receives the mean number of disks per box.
+  std::vector<double> overlay(std::int64_t k, std::vector<double>* mean_count = nullptr) const {
     const std::size_t nb = run_.grid().size();
     const double t = movie_times_[k];
     const auto& times = run_.frame_times();
@@ -156,8 +164,10 @@ class MovieData {
       b = a + 1;
     }
     std::vector<double> out(nb, std::nan(""));
+    if (mean_count) mean_count->assign(nb, 0.0);
     for (std::size_t i = 0; i < nb; ++i) {
       const double w = cum_count_[b * nb + i] - cum_count_[a * nb + i];
+      if (mean_count) (*mean_count)[i] = w / static_cast<double>(b - a);
       if (w <= 0) continue;
       const double s = cum_value_[b * nb + i] - cum_value_[a * nb + i];
       out[i] = overlay_->velocity ? s / w : s / static_cast<double>(b - a);
@@ -242,11 +252,20 @@ void choose_ranges(const MovieData& data, const MovieOptions& opt, HopperViewSty
     style.overlay_lo = opt.overlay_range->first;
     style.overlay_hi = opt.overlay_range->second;
   } else {
-    std::vector<double> all;
+    // Percentiles over the boxes of the packed region only (at least half the
+    // median disk count of occupied boxes): the few disks falling freely above
+    // the pile would otherwise set the scale.
+    std::vector<double> all, counts;
     const std::int64_t stride = std::max<std::int64_t>(1, data.size() / 400);
-    for (std::int64_t k = 0; k < data.size(); k += stride)
-      for (double v : data.overlay(k))
-        if (std::isfinite(v)) all.push_back(f.signed_values ? std::abs(v) : v);
+    for (std::int64_t k = 0; k < data.size(); k += stride) {
+      const auto v = data.overlay(k, &counts);
+      std::vector<double> occupied;
+      for (double c : counts)
+        if (c > 0) occupied.push_back(c);
+      const double dense = 0.5 * percentile(occupied, 0.5);
+      for (std::size_t i = 0; i < v.size(); ++i)
+        if (std::isfinite(v[i]) && counts[i] >= dense) all.push_back(f.signed_values ? std::abs(v[i]) : v[i]);
+    }
     if (all.empty()) throw Error(fmt::format("overlay '{}': no box held a disk in the time range", f.name));
     if (f.signed_values) {
       const double m = percentile(all, 0.98);
@@ -309,6 +328,7 @@ HopperViewStyle base_style(const io::RunReader& run, const MovieOptions& opt) {
 MovieReport render_movie(const io::RunReader& run, const MovieOptions& options,
                          const std::function<void(std::int64_t, std::int64_t)>& progress) {
   const auto start = std::chrono::steady_clock::now();
+  const double cpu_start = process_cpu_seconds();
   MovieOptions opt = options;
   opt.width = even(opt.width);
   opt.height = even(opt.height);
@@ -333,15 +353,27 @@ MovieReport render_movie(const io::RunReader& run, const MovieOptions& options,
                              .crf = opt.crf, .preset = opt.preset, .threads = opt.threads},
                             meta);
   FrameBuffers buf;
+  using clock = std::chrono::steady_clock;
+  auto seconds = [](clock::time_point a, clock::time_point b) { return std::chrono::duration<double>(b - a).count(); };
   for (std::int64_t k = 0; k < data.size(); ++k) {
+    const auto t_a = clock::now();
     const HopperFrame f = assemble(run, data, opt, k, buf);
+    const auto t_b = clock::now();
     Image img = encoder.acquire();
     view.render(f, img);
+    const auto t_c = clock::now();
     encoder.add_frame(std::move(img));
+    const auto t_d = clock::now();
+    rep.read_seconds += seconds(t_a, t_b);
+    rep.draw_seconds += seconds(t_b, t_c);
+    rep.queue_seconds += seconds(t_c, t_d);
     if (progress) progress(k + 1, data.size());
   }
+  const auto t_flush = clock::now();
   encoder.finish();
+  rep.queue_seconds += seconds(t_flush, clock::now());
   rep.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  rep.cpu_seconds = process_cpu_seconds() - cpu_start;
   rep.frames_per_second = rep.frames / rep.wall_seconds;
   return rep;
 }

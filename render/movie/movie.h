@@ -49,7 +49,7 @@ struct MovieOptions {
   double top_fraction = 0.1;                       // chains: this fraction of disks with most collisions
   Codec codec = Codec::H264;
   int crf = 20;
-  std::string preset = "veryfast";
+  std::string preset = "superfast";
   int threads = 0;                                 // x264 threads (0 = auto)
   int samples = 1;                                 // MSAA samples (1: shader AA only)
 };
@@ -59,6 +59,10 @@ struct MovieReport {
   double t0 = 0, t1 = 0;
   double wall_seconds = 0;
   double frames_per_second = 0;  // rendered + encoded frames per wall second
+  double read_seconds = 0;       // main thread: reading the run and preparing frame data
+  double draw_seconds = 0;       // main thread: GL drawing + read-back
+  double queue_seconds = 0;      // main thread: waiting for the encoder queue (encoder is the bottleneck)
+  double cpu_seconds = 0;        // CPU time of the whole process (all threads) while rendering
   double color_lo = 0, color_hi = 0;
   double overlay_lo = 0, overlay_hi = 0;
   std::string renderer;          // GL_RENDERER

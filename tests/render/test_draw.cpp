@@ -155,3 +155,17 @@ TEST(Canvas, InterleavedTextAndShapesAllDraw) {
     for (int x = 30; x < 130; ++x) text_ink += (x < 60 || x >= 80) && img.at(x, y)[0] > 128;
   EXPECT_GT(text_ink, 30);
 }
+
+TEST(Canvas, EdgedDiskKeepsCoverageAndDarkensItsRim) {
+  GlContext gl(100, 100);
+  Canvas c(gl);
+  c.clear({0, 0, 0, 1});
+  c.circle_with_edge({50, 50}, 20, 3, {1, 1, 1, 1});
+  const Image img = c.read();
+  const Moments m = red_moments(img);
+  // Coverage = pi r^2 less the darkening of the rim (0.4 of ~2 pi r * 3 px).
+  const double full = std::numbers::pi * 400, rim = 2 * std::numbers::pi * 18.5 * 3;
+  EXPECT_NEAR(m.mass, full - 0.4 * rim, 0.03 * full);
+  EXPECT_EQ(img.at(50, 50)[0], 255);
+  EXPECT_NEAR(img.at(50 + 18, 50)[0], 0.6 * 255, 3);  // inside the rim
+}
