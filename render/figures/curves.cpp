@@ -11,23 +11,6 @@ namespace {
 using analysis::Axis;
 using analysis::Quantity;
 
-// The stretched exponential exp[-(s/λ)^β] sampled on [0, s_max].
-plot::Series stretched_fit(double lambda, double beta, double s_max, plot::Style style, std::string name) {
-  plot::Series fit;
-  fit.kind = plot::SeriesKind::Fit;
-  fit.csv_name = std::move(name);
-  fit.style = style;
-  fit.style.marker = plot::Marker::None;
-  fit.style.line = plot::Line::Solid;
-  constexpr int kSamples = 80;
-  for (int k = 0; k <= kSamples; ++k) {
-    double s = s_max * k / kSamples;
-    fit.x.push_back(s);
-    fit.y.push_back(std::exp(-std::pow(s / lambda, beta)));
-  }
-  return fit;
-}
-
 // λ and β of the fixed-β stretched-exponential fit of a group (ensemble λ if there is one).
 bool group_fit(const FlowGroup& g, Quantity q, double& lambda, double& beta) {
   const auto* s = g.runs.front()->space(q, Axis::y);
@@ -103,7 +86,8 @@ FigurePlan spatial_figure(int number, const std::vector<FlowGroup>& groups, Quan
     s.style = plot::marker_style(static_cast<int>(i));
     double lambda = 0, beta = 0;
     if (group_fit(groups[i], q, lambda, beta)) {
-      fits.push_back(stretched_fit(lambda, beta, c.x.back(), s.style, "fit " + groups[i].name));
+      auto stretched = [=](double y) { return std::exp(-std::pow(y / lambda, beta)); };
+      fits.push_back(fit_curve(stretched, 0.0, c.x.back(), false, s.style, "fit " + groups[i].name));
       fig.notes.push_back(fmt::format("{}: fit lambda = {:.4g} d, beta = {:.3g}", groups[i].name, lambda, beta));
     } else {
       note_missing(fig, groups[i], "converged stretched-exponential fit");

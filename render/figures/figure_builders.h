@@ -1,6 +1,7 @@
 #pragma once
 // Internals of render/figures: one builder per paper figure and the helpers
 // they share (grouping runs by flow rate, averaging curves of an ensemble).
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,26 @@ std::string symbol(analysis::Quantity q);  // "v_x", "σ_{xy}", ...
 std::string correlation_label(analysis::Quantity q, const char* arg);  // "⟨v_y(t)v_y(0)⟩" for arg "t"
 inline constexpr const char* kTimeLabel = "t  (√(d/g))";
 inline constexpr const char* kInvFlowLabel = "1/v_{flow}  (1/√(gd))";
+
+// A fitted curve f(x) sampled on [x0, x1] (log-spaced when `log`) as a fit
+// series in the colour of `style`.
+template <class F>
+plot::Series fit_curve(F&& f, double x0, double x1, bool log, plot::Style style, std::string csv_name) {
+  plot::Series s;
+  s.kind = plot::SeriesKind::Fit;
+  s.csv_name = std::move(csv_name);
+  s.style = style;
+  s.style.marker = plot::Marker::None;
+  s.style.line = plot::Line::Solid;
+  constexpr int kSamples = 80;
+  for (int k = 0; k <= kSamples; ++k) {
+    double t = static_cast<double>(k) / kSamples;
+    double x = log ? x0 * std::pow(x1 / x0, t) : x0 + (x1 - x0) * t;
+    s.x.push_back(x);
+    s.y.push_back(f(x));
+  }
+  return s;
+}
 
 // A plan that was not drawn, with its reason.
 FigurePlan skipped(int number, std::string name, std::string caption, std::string why);

@@ -65,25 +65,6 @@ Value balance_term(const FlowGroup& g, int which) {
   }
 }
 
-// A fitted curve sampled on [x0, x1] (log-spaced when `log`).
-template <class F>
-plot::Series sampled(F&& f, double x0, double x1, bool log, plot::Style style, std::string name) {
-  plot::Series s;
-  s.kind = plot::SeriesKind::Fit;
-  s.csv_name = std::move(name);
-  s.style = style;
-  s.style.marker = plot::Marker::None;
-  s.style.line = plot::Line::Solid;
-  constexpr int kSamples = 60;
-  for (int k = 0; k <= kSamples; ++k) {
-    double t = static_cast<double>(k) / kSamples;
-    double x = log ? x0 * std::pow(x1 / x0, t) : x0 + (x1 - x0) * t;
-    s.x.push_back(x);
-    s.y.push_back(f(x));
-  }
-  return s;
-}
-
 std::pair<double, double> x_range(const plot::Series& s) {
   auto [lo, hi] = std::minmax_element(s.x.begin(), s.x.end());
   return {*lo, *hi};
@@ -142,7 +123,7 @@ FigurePlan tau_vs_inverse_flow(const analysis::SweepAnalysis& sweep, const std::
       double a = qf.fit.param("a").value, b = qf.fit.param("b").value, c = qf.fit.param("c").value;
       if (!std::isfinite(a + b + c)) continue;
       auto [x0, x1] = x_range(s);
-      fits.push_back(sampled([&](double x) { return a + b * x + c * x * x; }, x0, x1, false, s.style,
+      fits.push_back(fit_curve([&](double x) { return a + b * x + c * x * x; }, x0, x1, false, s.style,
                              "fit " + s.csv_name));
       fig.notes.push_back(fmt::format("{}: tau = {:.4g} + {:.4g} x + {:.4g} x^2, x = 1/v_flow", s.csv_name, a, b, c));
     }
@@ -216,7 +197,7 @@ FigurePlan power_laws(const analysis::SweepAnalysis& sweep, const std::vector<Fl
       s.label += std::isfinite(p.error) && p.error > 0 ? fmt::format(",  exponent {} ± {:.2f}", exponent, p.error)
                                                        : fmt::format(",  exponent {}", exponent);
       auto [x0, x1] = x_range(s);
-      fits.push_back(sampled([&](double x) { return c.value * std::pow(x, p.value); }, x0, x1, true, s.style,
+      fits.push_back(fit_curve([&](double x) { return c.value * std::pow(x, p.value); }, x0, x1, true, s.style,
                              std::string("fit ") + it.key));
       fig.notes.push_back(fmt::format("{}: {:.4g} (A - A0)^{:.4g}", it.key, c.value, p.value));
     }
