@@ -127,6 +127,14 @@ struct Canvas::Impl {
   void quad(const Vertex (&q)[4]) {
     for (int i : {0, 1, 2, 0, 2, 3}) push(q[i]);
   }
+  // Square of half-size e around centre c whose aux.xy is the offset from c
+  // (disk-like kinds); aux.zw = (p2, p3).
+  void round_quad(Vec2 c, double e, Color color, float p2, float p3, int kind) {
+    use_texture(0);
+    const float fe = static_cast<float>(e);
+    quad({vert({c.x - e, c.y - e}, color, -fe, -fe, p2, p3, kind), vert({c.x + e, c.y - e}, color, fe, -fe, p2, p3, kind),
+          vert({c.x + e, c.y + e}, color, fe, fe, p2, p3, kind), vert({c.x - e, c.y + e}, color, -fe, fe, p2, p3, kind)});
+  }
   static Vertex vert(Vec2 p, Color c, float a0, float a1, float a2, float a3, int kind) {
     return Vertex{static_cast<float>(p.x), static_cast<float>(p.y), c.r, c.g, c.b, c.a, {a0, a1, a2, a3},
                   static_cast<float>(kind)};
@@ -236,39 +244,16 @@ void Canvas::clear(Color color) {
 }
 
 void Canvas::circle(Vec2 c, double r, Color color) {
-  if (!(r > 0)) return;
-  auto& m = *impl_;
-  m.use_texture(0);
-  const double e = r + 1.0;
-  const float rr = static_cast<float>(r), fe = static_cast<float>(e);
-  m.quad({Impl::vert({c.x - e, c.y - e}, color, -fe, -fe, rr, 0, kDisk),
-          Impl::vert({c.x + e, c.y - e}, color, fe, -fe, rr, 0, kDisk),
-          Impl::vert({c.x + e, c.y + e}, color, fe, fe, rr, 0, kDisk),
-          Impl::vert({c.x - e, c.y + e}, color, -fe, fe, rr, 0, kDisk)});
+  if (r > 0) impl_->round_quad(c, r + 1.0, color, static_cast<float>(r), 0, kDisk);
 }
 
 void Canvas::circle_with_edge(Vec2 c, double r, double edge_width, Color color) {
-  if (!(r > 0)) return;
-  auto& m = *impl_;
-  m.use_texture(0);
-  const double e = r + 1.0;
-  const float rr = static_cast<float>(r), fe = static_cast<float>(e), ew = static_cast<float>(edge_width);
-  m.quad({Impl::vert({c.x - e, c.y - e}, color, -fe, -fe, rr, ew, kEdgedDisk),
-          Impl::vert({c.x + e, c.y - e}, color, fe, -fe, rr, ew, kEdgedDisk),
-          Impl::vert({c.x + e, c.y + e}, color, fe, fe, rr, ew, kEdgedDisk),
-          Impl::vert({c.x - e, c.y + e}, color, -fe, fe, rr, ew, kEdgedDisk)});
+  if (r > 0) impl_->round_quad(c, r + 1.0, color, static_cast<float>(r), static_cast<float>(edge_width), kEdgedDisk);
 }
 
 void Canvas::circle_outline(Vec2 c, double r, double width, Color color) {
-  auto& m = *impl_;
-  m.use_texture(0);
   const double outer = r + width / 2, inner = std::max(0.0, r - width / 2);
-  const double e = outer + 1.0;
-  const float fo = static_cast<float>(outer), fi = static_cast<float>(inner), fe = static_cast<float>(e);
-  m.quad({Impl::vert({c.x - e, c.y - e}, color, -fe, -fe, fo, fi, kRing),
-          Impl::vert({c.x + e, c.y - e}, color, fe, -fe, fo, fi, kRing),
-          Impl::vert({c.x + e, c.y + e}, color, fe, fe, fo, fi, kRing),
-          Impl::vert({c.x - e, c.y + e}, color, -fe, fe, fo, fi, kRing)});
+  impl_->round_quad(c, outer + 1.0, color, static_cast<float>(outer), static_cast<float>(inner), kRing);
 }
 
 void Canvas::line(Vec2 a, Vec2 b, double width, Color color) {

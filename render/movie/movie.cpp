@@ -6,6 +6,7 @@
 #include <fmt/core.h>
 #include <ctime>
 #include <numeric>
+#include <tuple>
 
 #include "analysis/chains.h"
 #include "core/error.h"
@@ -39,6 +40,12 @@ double percentile(std::vector<double>& v, double p) {
   const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(std::floor(p * (v.size() - 1) + 0.5)));
   std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
   return v[k];
+}
+
+// [p_lo, p_hi] percentiles of `v`, widened to a unit range if they coincide.
+std::pair<double, double> percentile_range(std::vector<double>& v, double p_lo, double p_hi) {
+  const double lo = percentile(v, p_lo), hi = percentile(v, p_hi);
+  return {lo, hi > lo ? hi : lo + 1};
 }
 
 int even(int v) { return v + (v & 1); }
@@ -224,9 +231,7 @@ void choose_ranges(const MovieData& data, const MovieOptions& opt, HopperViewSty
       const auto v = data.frequency(data.collisions(k), k);
       all.insert(all.end(), v.begin(), v.end());
     }
-    style.disk_lo = percentile(all, 0.02);
-    style.disk_hi = percentile(all, 0.98);
-    if (!(style.disk_hi > style.disk_lo)) style.disk_hi = style.disk_lo + 1;
+    std::tie(style.disk_lo, style.disk_hi) = percentile_range(all, 0.02, 0.98);
   }
   if (!(style.disk_hi > style.disk_lo))
     throw Error(fmt::format("--color-range {},{} is empty", style.disk_lo, style.disk_hi));
@@ -272,9 +277,7 @@ void choose_ranges(const MovieData& data, const MovieOptions& opt, HopperViewSty
       style.overlay_lo = -(m > 0 ? m : 1);
       style.overlay_hi = (m > 0 ? m : 1);
     } else {
-      style.overlay_lo = percentile(all, 0.02);
-      style.overlay_hi = percentile(all, 0.98);
-      if (!(style.overlay_hi > style.overlay_lo)) style.overlay_hi = style.overlay_lo + 1;
+      std::tie(style.overlay_lo, style.overlay_hi) = percentile_range(all, 0.02, 0.98);
     }
   }
   if (!(style.overlay_hi > style.overlay_lo))

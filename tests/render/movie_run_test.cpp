@@ -9,6 +9,7 @@
 #include <filesystem>
 
 #include "core/error.h"
+#include "test_util.h"
 #include "decode.h"
 #include "io/run_writer.h"
 #include "render/movie/movie.h"
@@ -20,11 +21,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path temp_dir() {
-  auto d = fs::temp_directory_path() / ("hopper_movie_test_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d;
-}
+fs::path temp_dir() { return hopperflow::testing::temp_dir("movie_test"); }
 
 SceneDesc scene(int pairs_every) {
   return scene::parse_scene_text(

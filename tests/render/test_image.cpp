@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "core/error.h"
+#include "test_util.h"
 #include "render/image.h"
 
 using namespace hopperflow;
@@ -11,11 +12,7 @@ using namespace hopperflow::render;
 namespace fs = std::filesystem;
 
 namespace {
-fs::path temp_dir() {
-  auto d = fs::temp_directory_path() / ("hopper_render_test_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d;
-}
+fs::path temp_dir() { return hopperflow::testing::temp_dir("render_test"); }
 }  // namespace
 
 TEST(Png, RoundTripPixelsAndText) {

@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "core/error.h"
+#include "test_util.h"
 #include "decode.h"
 #include "render/draw.h"
 #include "render/video_encoder.h"
@@ -20,11 +21,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path temp_dir() {
-  auto d = fs::temp_directory_path() / ("hopper_video_test_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d;
-}
+fs::path temp_dir() { return hopperflow::testing::temp_dir("video_test"); }
 
 double psnr(const Image& a, const Image& b) {
   double se = 0;
