@@ -157,9 +157,13 @@ TEST(Figures, SingleRunSkipsSweepOnlyFiguresWithAReason) {
 TEST(Figures, NoOverlappingOrClippedLabels) {
   auto plans = figures::plan_figures(figtest::synthetic_sweep({4, 5, 6, 7, 8}));
   plot::FontMeasure measure;
-  for (double scale : {1.0, 1.5}) {
+  // (width, extra text scale) as `hopper figures --width W --scale S` sets them.
+  for (auto [width, scale] : {std::pair{1200, 1.0}, {1200, 1.5}, {800, 1.0}, {2400, 1.0}}) {
     plot::RenderOptions opt;
-    opt.font_px *= scale;
+    double k = width / 1200.0;
+    opt.width = width;
+    opt.map_panel_width = static_cast<int>(600 * k);
+    opt.font_px *= k * scale;
     for (const auto& p : plans) {
       auto lay = plot::layout_figure(*p.figure, opt, measure);
       auto clashes = plot::overlapping_texts(lay);
