@@ -128,11 +128,13 @@ struct HopperView::Impl {
       const Vec2* v = &bands.vertices[3 * t];
       canvas.triangle(screen(v[0]), screen(v[1]), screen(v[2]), band_color[bands.band[t]]);
     }
+    // Opaque greys: the square-capped segments of an isoline overlap at their
+    // joints, and translucent ink would darken every joint into a dash.
     for (double level : levels) {
       const bool zero = std::abs(level) < 1e-12 * (hi - lo);
-      const Color c{0.1f, 0.1f, 0.1f, zero ? 0.8f : 0.45f};
+      const Color c = zero ? Color{0.2f, 0.2f, 0.2f, 1} : Color{0.42f, 0.42f, 0.42f, 1};
       for (const auto& seg : isoline_segments(g, level))
-        canvas.line(screen(seg.a), screen(seg.b), zero ? 1.6 : 1.0, c);
+        canvas.line(screen(seg.a), screen(seg.b), zero ? 1.5 : 0.9, c);
     }
   }
 

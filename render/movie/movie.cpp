@@ -69,7 +69,7 @@ class MovieData {
     t0_ = opt.t0.value_or(first);
     t1_ = opt.t1.value_or(last);
     if (!(t1_ >= t0_) || t1_ < first - tau_ || t0_ > last + tau_)
-      throw Error(fmt::format("{}: empty time range [{}, {}]: stored positions cover [{}, {}]", run.path().string(),
+      throw Error(fmt::format("{}: empty time range [{:g}, {:g}]: stored positions cover [{:g}, {:g}]", run.path().string(),
                               t0_, t1_, first, last));
     t0_ = std::max(t0_, first);
     t1_ = std::min(t1_, last);

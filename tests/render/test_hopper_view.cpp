@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 
 #include "core/error.h"
 #include "render/colormap.h"
@@ -81,4 +83,51 @@ TEST(HopperView, BadStylesAreClearErrors) {
   const SceneDesc scene = small_hopper();
   EXPECT_THROW(HopperView(gl, scene, {.disk_colormap = "jet"}), Error);
   EXPECT_THROW(HopperView(gl, scene, {.disk_lo = 2, .disk_hi = 2}), Error);
+}
+
+// A small golden frame (disks, overlay, chains, colorbars, text), compared with
+// a tolerance. Regenerate after an intended change with HOPPER_UPDATE_GOLDEN=1
+// and look at tests/render/golden/hopper_frame.png.
+TEST(HopperView, GoldenFrame) {
+  GlContext gl(320, 240);
+  const SceneDesc scene = small_hopper();
+  const FieldGrid grid = FieldGrid::make(2.0, scene.width, scene.height);
+  std::vector<double> field(grid.size());
+  for (int iy = 0; iy < grid.ny; ++iy)
+    for (int ix = 0; ix < grid.nx; ++ix)
+      field[grid.index(ix, iy)] = iy > 11 ? std::nan("") : std::sin(0.6 * grid.x_center(ix)) * (1 - grid.y_center(iy) / 24);
+  std::vector<Vec2> pos;
+  std::vector<double> radius, value;
+  for (int i = 0; i < 120; ++i) {
+    pos.push_back({0.6 + 1.1 * (i % 9) + 0.55 * ((i / 9) % 2), 0.6 + 0.95 * (i / 9)});
+    radius.push_back(i % 3 ? 0.5 : 0.6);
+    value.push_back((i * 37) % 50);
+  }
+  const std::vector<ChainLink> links = {{10, 11, 1}, {11, 21, 3}, {21, 30, 5}, {60, 61, 2}};
+  HopperView view(gl, scene,
+                  {.title = "golden", .disk_lo = 0, .disk_hi = 50, .overlay = true, .overlay_lo = -1, .overlay_hi = 1,
+                   .overlay_label = "v_y", .chains = true, .chain_max_weight = 5});
+  Image img;
+  view.render({.time = 42.25, .position = pos, .radius = radius, .disk_value = value, .grid = &grid, .field = field,
+               .chains = links},
+              img);
+  const auto golden = std::filesystem::path(__FILE__).parent_path() / "golden" / "hopper_frame.png";
+  if (const char* up = std::getenv("HOPPER_UPDATE_GOLDEN"); up && std::string(up) == "1") write_png(golden, img);
+  ASSERT_TRUE(std::filesystem::exists(golden)) << golden << " missing (HOPPER_UPDATE_GOLDEN=1 creates it)";
+  const Image want = read_png(golden).image;
+  ASSERT_EQ(want.width, img.width);
+  ASSERT_EQ(want.height, img.height);
+  double sum = 0;
+  std::size_t off = 0;
+  for (std::size_t i = 0; i < img.pixels.size(); i += 4) {
+    int worst = 0;
+    for (int c = 0; c < 4; ++c) {
+      const int d = std::abs(int(img.pixels[i + c]) - int(want.pixels[i + c]));
+      sum += d;
+      worst = std::max(worst, d);
+    }
+    off += worst > 48;
+  }
+  EXPECT_LT(sum / img.pixels.size(), 1.0);                       // mean |difference| per channel
+  EXPECT_LT(static_cast<double>(off) / (img.pixels.size() / 4), 0.005);  // pixels clearly different
 }
