@@ -2,6 +2,8 @@
 // `--frame T` one frame as PNG. See README section "render".
 #include <fmt/core.h>
 
+#include <unistd.h>
+
 #include <cstdio>
 #include <memory>
 #include <optional>
@@ -54,6 +56,14 @@ void run_render(RenderArgs& a) {
     if (!a.quiet) fmt::print("hopper render: wrote {} (t = {}, {}x{}, renderer {})\n", a.output, rep.t0, m.width + (m.width & 1),
                              m.height + (m.height & 1), rep.renderer);
     return;
+  }
+  const auto& traj = run.trajectory_frames();
+  if (!a.quiet && traj.size() > 1) {
+    const double stored = run.frame_times()[traj[1]] - run.frame_times()[traj[0]];
+    if (1.0 / m.frames_per_time < 0.99 * stored)
+      fmt::print(stderr, "hopper render: note: positions are stored every {:g} time units, so about {:.0f} movie frames "
+                 "show each stored frame (lower --frames-per-time or store more: output.trajectory_every)\n",
+                 stored, stored * m.frames_per_time);
   }
   const bool tty = !a.quiet && isatty(fileno(stderr));
   const auto rep = render::render_movie(run, m, [&](std::int64_t done, std::int64_t total) {

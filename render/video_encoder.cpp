@@ -216,7 +216,13 @@ std::int64_t VideoEncoder::finish() {
   } else {
     std::error_code ec;
     if (std::filesystem::exists(m.path, ec)) {
+      // Replace only an earlier PNG sequence, never a directory holding anything else.
       if (!std::filesystem::is_directory(m.path, ec)) m.fail("exists and is not a directory (png output is a directory)");
+      for (const auto& e : std::filesystem::directory_iterator(m.path, ec)) {
+        const std::string name = e.path().filename().string();
+        if (!(name.size() == 16 && name.starts_with("frame_") && name.ends_with(".png")))
+          m.fail(fmt::format("exists and holds '{}', not only frame_NNNNNN.png; refusing to replace it", name));
+      }
       std::filesystem::remove_all(m.path, ec);
     }
     std::filesystem::rename(m.tmp, m.path);

@@ -97,6 +97,21 @@ TEST(Video, PngSequenceIsADirectoryOfExactFrames) {
     const auto back = read_png(dir / ("frame_00000" + std::to_string(k) + ".png"));
     EXPECT_EQ(back.image.pixels, frames[k].pixels);
   }
+  // A second sequence replaces the first; a directory with other files is never replaced.
+  {
+    VideoEncoder again(dir, {.width = 64, .height = 48, .fps = 10, .codec = Codec::PNG});
+    again.add_frame(frames[0]);
+    again.finish();
+  }
+  EXPECT_FALSE(fs::exists(dir / "frame_000001.png"));
+  { std::FILE* f = std::fopen((dir / "notes.txt").c_str(), "w"); std::fclose(f); }
+  {
+    VideoEncoder refuse(dir, {.width = 64, .height = 48, .fps = 10, .codec = Codec::PNG});
+    refuse.add_frame(frames[0]);
+    EXPECT_THROW(refuse.finish(), Error);
+  }
+  EXPECT_TRUE(fs::exists(dir / "notes.txt"));
+  EXPECT_FALSE(fs::exists(temp_path_for(dir)));
   fs::remove_all(dir);
 }
 
