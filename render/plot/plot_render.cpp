@@ -88,21 +88,12 @@ class Painter {
 
   double u(double px) const { return px * unit_; }
 
-  // Canvas batches draws per texture; flushing whenever the texture changes
-  // keeps a single batch pending (works around Canvas dropping all but the
-  // last batch of a flush, see the report to the render engineer).
-  void use_texture(const void* key) {
-    if (key != texture_) c_.flush();
-    texture_ = key;
-  }
-  void shapes() { use_texture(nullptr); }
 
   void text(const TextItem& t) {
     double pen = 0;
     for (const auto& run : parse_rich_text(t.markup)) {
       double rpx = t.px * run_scale(run.level), rise = run_rise(run.level) * t.px;
       render::Font& f = m_.font(rpx);
-      use_texture(&f);
       Vec2 at = t.vertical ? Vec2{t.baseline_x - rise, t.baseline_y - pen} : Vec2{t.baseline_x + pen, t.baseline_y - rise};
       c_.text(f, run.text, at, t.color, {.h = render::HAlign::Left, .v = render::VAlign::Baseline, .rotated = t.vertical});
       pen += f.measure(run.text).width;
@@ -111,7 +102,6 @@ class Painter {
 
   // A polyline through `pts`, clipped to `clip`, solid or dashed.
   void path(const std::vector<Vec2>& pts, double width, Color color, Line style, const Rect& clip) {
-    shapes();
     if (style == Line::None) return;
     double dash = u(16), gap = u(10);
     bool on = true;          // dash pattern state, carried across the segments
@@ -143,7 +133,6 @@ class Painter {
   }
 
   void marker(Vec2 p, Marker kind, double size, Color color, bool filled) {
-    shapes();
     double r = size / 2, w = u(2.5);
     auto poly = [&](std::vector<Vec2> v) {
       if (filled)
@@ -175,7 +164,6 @@ class Painter {
   }
 
   void series(const Series& s, const PanelLayout& p) {
-    shapes();
     std::size_t n = std::min(s.x.size(), s.y.size());
     double lw = s.kind == SeriesKind::Fit ? opt_.line_px * 0.8 : opt_.line_px;
     // Error bars first, under the markers.
@@ -217,7 +205,6 @@ class Painter {
   }
 
   void ticks(const PanelLayout& p, bool mirror) {
-    shapes();
     const Rect& b = p.plot;
     double major = p.tick_px, minor = p.tick_px * 0.55, w = u(2);
     auto xtick = [&](double v, double len) {
@@ -239,7 +226,6 @@ class Painter {
   }
 
   void frame(const Rect& b) {
-    shapes();
     c_.rect_outline({b.x, b.y}, {b.right(), b.bottom()}, u(2.2), kFrame);
   }
 
@@ -291,9 +277,7 @@ class Painter {
                static_cast<std::uint8_t>(std::lround(c.b * 255)), 255};
       }
     }
-    use_texture(&img);
     c_.image(img, {b.x, b.y}, {b.x + w, b.y + h});
-    shapes();
     // Isolines on the band edges (not the outermost ones, which bound the data).
     render::ScalarGrid grid;
     grid.nx = m.nx, grid.ny = m.ny;
@@ -319,7 +303,6 @@ class Painter {
   }
 
   void colorbar(const Map& m, const ColorbarLayout& cb) {
-    shapes();
     const render::Colormap& cmap = render::colormap(m.diverging ? "rdbu" : m.colormap);
     std::size_t bands = cb.edges.size() - 1;
     for (std::size_t k = 0; k < bands; ++k) {
@@ -335,7 +318,6 @@ class Painter {
   }
 
   void legend(const Axes& ax, const PanelLayout& p) {
-    shapes();
     const Rect& r = p.legend;
     c_.rect({r.x, r.y}, {r.right(), r.bottom()}, {1, 1, 1, 0.88f});
     c_.rect_outline({r.x, r.y}, {r.right(), r.bottom()}, u(1.5), {0.6f, 0.6f, 0.6f, 1});
@@ -356,7 +338,6 @@ class Painter {
   const FontMeasure& m_;
   RenderOptions opt_;
   double unit_ = 1;
-  const void* texture_ = nullptr;
 };
 
 }  // namespace
