@@ -140,6 +140,18 @@ void layout_legend(const Axes& ax, const TextMeasure& m, const Sizes& sz, PanelL
   }
 }
 
+// Widens free linear limits to the next multiple of the major tick step so
+// the frame ends on a tick; true if a limit moved.
+bool snap_to_ticks(const AxisSpec& spec, const Ticks& t, double& lo, double& hi) {
+  if (spec.scale != Scale::Linear || t.major.size() < 2) return false;
+  double step = t.major[1] - t.major[0];
+  double new_lo = spec.min ? lo : std::floor(lo / step + 1e-9) * step;
+  double new_hi = spec.max ? hi : std::ceil(hi / step - 1e-9) * step;
+  bool moved = std::abs(new_lo - lo) > 1e-9 * step || std::abs(new_hi - hi) > 1e-9 * step;
+  lo = new_lo, hi = new_hi;
+  return moved;
+}
+
 // Horizontal extents of one panel before its plot box is fixed.
 struct Margins {
   double left = 0, right = 0, top = 0, bottom = 0;
@@ -338,6 +350,8 @@ FigureLayout layout_once(const Figure& fig, const RenderOptions& opt, const Text
       const Axes& ax = fig.panels[i];
       PanelPlan& pl = plans[i];
       pl.yticks = fitted_ticks(m, ax.y, pl.lo_y, pl.hi_y, est_h, F, false);
+      if (pass == 0 && !ax.map && snap_to_ticks(ax.y, pl.yticks, pl.lo_y, pl.hi_y))
+        pl.yticks = fitted_ticks(m, ax.y, pl.lo_y, pl.hi_y, est_h, F, false);
       std::string ylabel = with_multiplier(ax.y.label, pl.yticks.multiplier);
       Margins& mg = pl.margin;
       mg.left = sz.pad() + (ylabel.empty() ? 0 : text_height(m, ylabel, LF) + sz.gap()) +
@@ -352,6 +366,8 @@ FigureLayout layout_once(const Figure& fig, const RenderOptions& opt, const Text
       } else {
         // The last x tick label may stick out half its width past the frame.
         Ticks xt = fitted_ticks(m, ax.x, pl.lo_x, pl.hi_x, est_w, F, true);
+        if (pass == 0 && snap_to_ticks(ax.x, xt, pl.lo_x, pl.hi_x))
+          xt = fitted_ticks(m, ax.x, pl.lo_x, pl.hi_x, est_w, F, true);
         double half = xt.labels.empty() ? 0 : measure_text(m, xt.labels.back(), F).width / 2;
         mg.right = std::max(0.6 * F, half + sz.pad());
       }
