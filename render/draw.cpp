@@ -13,7 +13,7 @@ namespace hopperflow::render {
 namespace {
 
 // One vertex format for every shape; `kind` selects the coverage rule in the
-// fragment shader, `aux` carries its parameters (see kFragment).
+// fragment shader, `aux` carries its parameters (see kFragmentBody).
 struct Vertex {
   float x, y;
   float r, g, b, a;
@@ -40,41 +40,50 @@ void main() {
 }
 )";
 
-// Coverage rules (distances in pixels, +0.5 centres the 1-px ramp on the edge):
+// Fragment shaders, one per class of shape so that llvmpipe (which runs every
+// branch of a shader for every pixel) never pays for texture fetches or
+// distance maths a shape does not need. Coverage rules (distances in pixels,
+// +0.5 centres the 1-px ramp on the edge):
 //   line:  aux = (along, across, half_length, half_width)
 //   disk:  aux = (dx, dy, radius, -)
 //   ring:  aux = (dx, dy, outer, inner)
 //   edged disk: aux = (dx, dy, radius, edge width); the edge is the fill darkened to 60 %
 //   glyph: aux = (u, v) in the R8 atlas; image: aux = (u, v) in an RGBA texture
-constexpr const char* kFragment = R"(#version 330 core
+constexpr const char* kFragmentHead = R"(#version 330 core
 in vec4 v_color;
 in vec4 v_aux;
 flat in int v_kind;
 uniform sampler2D tex;
 out vec4 frag;
-void main() {
+)";
+enum Program : int { kSolidProgram = 0, kShapeProgram = 1, kGlyphProgram = 2, kImageProgram = 3, kPrograms = 4 };
+constexpr const char* kFragmentBody[kPrograms] = {
+    // solid triangles
+    R"(void main() { frag = v_color; })",
+    // antialiased lines, disks, rings, edged disks
+    R"(void main() {
   vec4 c = v_color;
   float cov = 1.0;
   if (v_kind == 1) {
     cov = clamp(v_aux.w - abs(v_aux.y) + 0.5, 0.0, 1.0) * clamp(v_aux.z - abs(v_aux.x) + 0.5, 0.0, 1.0);
-  } else if (v_kind == 2) {
-    cov = clamp(v_aux.z - length(v_aux.xy) + 0.5, 0.0, 1.0);
-  } else if (v_kind == 3) {
-    cov = texture(tex, v_aux.xy).r;
-  } else if (v_kind == 4) {
-    c *= texture(tex, v_aux.xy);
-  } else if (v_kind == 5) {
-    float d = length(v_aux.xy);
-    cov = clamp(v_aux.z - d + 0.5, 0.0, 1.0) * clamp(d - v_aux.w + 0.5, 0.0, 1.0);
-  } else if (v_kind == 6) {
+  } else {
     float d = length(v_aux.xy);
     cov = clamp(v_aux.z - d + 0.5, 0.0, 1.0);
-    c.rgb *= mix(1.0, 0.6, clamp(d - (v_aux.z - v_aux.w) + 0.5, 0.0, 1.0));
+    if (v_kind == 5) cov *= clamp(d - v_aux.w + 0.5, 0.0, 1.0);
+    if (v_kind == 6) c.rgb *= mix(1.0, 0.6, clamp(d - (v_aux.z - v_aux.w) + 0.5, 0.0, 1.0));
   }
   if (cov <= 0.0) discard;
   frag = vec4(c.rgb, c.a * cov);
-}
-)";
+})",
+    // glyphs: coverage from the atlas
+    R"(void main() {
+  float cov = texture(tex, v_aux.xy).r;
+  if (cov <= 0.0) discard;
+  frag = vec4(v_color.rgb, v_color.a * cov);
+})",
+    // images
+    R"(void main() { frag = v_color * texture(tex, v_aux.xy); })",
+};
 
 GLuint compile(GLenum type, const char* src) {
   GLuint s = glCreateShader(type);
@@ -91,6 +100,7 @@ GLuint compile(GLenum type, const char* src) {
 }
 
 struct Batch {
+  int program = kSolidProgram;
   GLuint texture = 0;
   std::size_t first = 0, count = 0;
 };
@@ -99,8 +109,8 @@ struct Batch {
 
 struct Canvas::Impl {
   GlContext* gl = nullptr;
-  GLuint program = 0, vao = 0, vbo = 0;
-  GLint viewport_loc = -1;
+  GLuint programs[kPrograms] = {}, vao = 0, vbo = 0;
+  GLint viewport_loc[kPrograms] = {};
   std::vector<Vertex> vertices;
   std::vector<Batch> batches;
   GLuint current_texture = 0;
@@ -114,10 +124,10 @@ struct Canvas::Impl {
   std::vector<GLuint> image_textures;  // freed after each flush
 
   void push(const Vertex& v) { vertices.push_back(v); }
-  void use_texture(GLuint tex) {
-    if (batches.empty() || batches.back().texture != tex) {
+  void use(int program, GLuint tex = 0) {
+    if (batches.empty() || batches.back().texture != tex || batches.back().program != program) {
       close_batch();
-      batches.push_back({tex, vertices.size(), 0});
+      batches.push_back({program, tex, vertices.size(), 0});
     }
   }
   void close_batch() {
@@ -130,7 +140,7 @@ struct Canvas::Impl {
   // Square of half-size e around centre c whose aux.xy is the offset from c
   // (disk-like kinds); aux.zw = (p2, p3).
   void round_quad(Vec2 c, double e, Color color, float p2, float p3, int kind) {
-    use_texture(0);
+    use(kShapeProgram);
     const float fe = static_cast<float>(e);
     quad({vert({c.x - e, c.y - e}, color, -fe, -fe, p2, p3, kind), vert({c.x + e, c.y - e}, color, fe, -fe, p2, p3, kind),
           vert({c.x + e, c.y + e}, color, fe, fe, p2, p3, kind), vert({c.x - e, c.y + e}, color, -fe, fe, p2, p3, kind)});
@@ -166,8 +176,10 @@ struct Canvas::Impl {
     }
     gl->bind_draw_framebuffer();
     glViewport(0, 0, gl->width(), gl->height());
-    glUseProgram(program);
-    glUniform2f(viewport_loc, static_cast<float>(gl->width()), static_cast<float>(gl->height()));
+    for (int p = 0; p < kPrograms; ++p) {
+      glUseProgram(programs[p]);
+      glUniform2f(viewport_loc[p], static_cast<float>(gl->width()), static_cast<float>(gl->height()));
+    }
     glBindVertexArray(vao);
     glBindBuffer(GL_ARRAY_BUFFER, vbo);
     const std::size_t bytes = vertices.size() * sizeof(Vertex);
@@ -181,6 +193,7 @@ struct Canvas::Impl {
     glActiveTexture(GL_TEXTURE0);
     for (const Batch& b : batches) {
       if (b.count == 0) continue;
+      glUseProgram(programs[b.program]);
       glBindTexture(GL_TEXTURE_2D, b.texture);
       glDrawArrays(GL_TRIANGLES, static_cast<GLint>(b.first), static_cast<GLsizei>(b.count));
     }
@@ -197,19 +210,23 @@ Canvas::Canvas(GlContext& gl) : impl_(std::make_unique<Impl>()) {
   auto& m = *impl_;
   m.gl = &gl;
   gl.make_current();
-  GLuint vs = compile(GL_VERTEX_SHADER, kVertex), fs = compile(GL_FRAGMENT_SHADER, kFragment);
-  m.program = glCreateProgram();
-  glAttachShader(m.program, vs);
-  glAttachShader(m.program, fs);
-  glLinkProgram(m.program);
+  const GLuint vs = compile(GL_VERTEX_SHADER, kVertex);
+  for (int p = 0; p < kPrograms; ++p) {
+    const std::string src = std::string(kFragmentHead) + kFragmentBody[p];
+    const GLuint fs = compile(GL_FRAGMENT_SHADER, src.c_str());
+    m.programs[p] = glCreateProgram();
+    glAttachShader(m.programs[p], vs);
+    glAttachShader(m.programs[p], fs);
+    glLinkProgram(m.programs[p]);
+    glDeleteShader(fs);
+    GLint ok = 0;
+    glGetProgramiv(m.programs[p], GL_LINK_STATUS, &ok);
+    if (!ok) throw Error("canvas: shader link failed");
+    m.viewport_loc[p] = glGetUniformLocation(m.programs[p], "viewport");
+    glUseProgram(m.programs[p]);
+    glUniform1i(glGetUniformLocation(m.programs[p], "tex"), 0);
+  }
   glDeleteShader(vs);
-  glDeleteShader(fs);
-  GLint ok = 0;
-  glGetProgramiv(m.program, GL_LINK_STATUS, &ok);
-  if (!ok) throw Error("canvas: shader link failed");
-  m.viewport_loc = glGetUniformLocation(m.program, "viewport");
-  glUseProgram(m.program);
-  glUniform1i(glGetUniformLocation(m.program, "tex"), 0);
   glGenVertexArrays(1, &m.vao);
   glGenBuffers(1, &m.vbo);
   glBindVertexArray(m.vao);
@@ -229,7 +246,7 @@ Canvas::~Canvas() {
   if (!m.image_textures.empty()) glDeleteTextures(static_cast<GLsizei>(m.image_textures.size()), m.image_textures.data());
   glDeleteBuffers(1, &m.vbo);
   glDeleteVertexArrays(1, &m.vao);
-  glDeleteProgram(m.program);
+  for (GLuint p : m.programs) glDeleteProgram(p);
 }
 
 int Canvas::width() const { return impl_->gl->width(); }
@@ -266,7 +283,7 @@ void Canvas::line(Vec2 a, Vec2 b, double width, Color color) {
   const double ex = hl + 1.0, ey = hw + 1.0;        // 1 px margin for the AA ramp
   const Vec2 mid = 0.5 * (a + b);
   auto& m = *impl_;
-  m.use_texture(0);
+  m.use(kShapeProgram);
   const float fhl = static_cast<float>(hl), fhw = static_cast<float>(hw), fx = static_cast<float>(ex),
               fy = static_cast<float>(ey);
   m.quad({Impl::vert(mid - ex * t - ey * n, color, -fx, -fy, fhl, fhw, kLine),
@@ -282,7 +299,7 @@ void Canvas::polyline(std::span<const Vec2> points, double width, Color color, b
 
 void Canvas::rect(Vec2 p0, Vec2 p1, Color color) {
   auto& m = *impl_;
-  m.use_texture(0);
+  m.use(kSolidProgram);
   m.quad({Impl::vert({p0.x, p0.y}, color, 0, 0, 0, 0, kSolid), Impl::vert({p1.x, p0.y}, color, 0, 0, 0, 0, kSolid),
           Impl::vert({p1.x, p1.y}, color, 0, 0, 0, 0, kSolid), Impl::vert({p0.x, p1.y}, color, 0, 0, 0, 0, kSolid)});
 }
@@ -294,7 +311,7 @@ void Canvas::rect_outline(Vec2 p0, Vec2 p1, double width, Color color) {
 
 void Canvas::triangle(Vec2 a, Vec2 b, Vec2 c, Color ca, Color cb, Color cc) {
   auto& m = *impl_;
-  m.use_texture(0);
+  m.use(kSolidProgram);
   m.push(Impl::vert(a, ca, 0, 0, 0, 0, kSolid));
   m.push(Impl::vert(b, cb, 0, 0, 0, 0, kSolid));
   m.push(Impl::vert(c, cc, 0, 0, 0, 0, kSolid));
@@ -303,7 +320,7 @@ void Canvas::triangle(Vec2 a, Vec2 b, Vec2 c, Color ca, Color cb, Color cc) {
 void Canvas::mesh(std::span<const Vec2> vertices, std::span<const Color> colors, std::span<const std::uint32_t> indices) {
   if (colors.size() != vertices.size()) throw Error("canvas: mesh needs one colour per vertex");
   auto& m = *impl_;
-  m.use_texture(0);
+  m.use(kSolidProgram);
   for (std::uint32_t i : indices) {
     if (i >= vertices.size()) throw Error(fmt::format("canvas: mesh index {} out of range", i));
     m.push(Impl::vert(vertices[i], colors[i], 0, 0, 0, 0, kSolid));
@@ -314,7 +331,7 @@ void Canvas::text(Font& font, std::string_view utf8, Vec2 anchor, Color color, T
   auto& m = *impl_;
   const auto quads = font.layout(utf8, anchor, placement);  // may add glyphs to the atlas
   const GLuint tex = m.font_texture(font);
-  m.use_texture(tex);
+  m.use(kGlyphProgram, tex);
   const float iw = 1.0f / static_cast<float>(font.atlas_width()), ih = 1.0f / static_cast<float>(font.atlas_height());
   for (const GlyphQuad& q : quads) {
     const float u0 = q.ax * iw, v0 = q.ay * ih, u1 = (q.ax + q.aw) * iw, v1 = (q.ay + q.ah) * ih;
@@ -336,7 +353,7 @@ void Canvas::image(const Image& img, Vec2 p0, Vec2 p1, Color tint) {
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
   m.image_textures.push_back(tex);
-  m.use_texture(tex);
+  m.use(kImageProgram, tex);
   m.quad({Impl::vert({p0.x, p0.y}, tint, 0, 0, 0, 0, kImage), Impl::vert({p1.x, p0.y}, tint, 1, 0, 0, 0, kImage),
           Impl::vert({p1.x, p1.y}, tint, 1, 1, 0, 0, kImage), Impl::vert({p0.x, p1.y}, tint, 0, 1, 0, 0, kImage)});
 }
