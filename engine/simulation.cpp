@@ -63,9 +63,10 @@ enum CellDir : std::uint8_t { kXLo, kXHi, kYLo, kYHi };
 // (in box lengths) to add to positions read from each.
 struct CellNeighbours {
   std::int32_t cell[9];
-  std::int32_t n = 0;
-  double sx[9], sy[9];  // image shift in box units (0 or +-width/height)
+  std::int8_t sx[9], sy[9];  // image shift in periods: -1, 0, +1
+  std::int8_t n = 0;
 };
+static_assert(sizeof(CellNeighbours) <= 64);
 
 struct Event {
   std::uint32_t partner = 0;
@@ -141,6 +142,17 @@ class SimulationImpl {
     return x > open_lo_ && x < open_hi_;
   }
 
+  // Calls f(j, disk j, image shift) for every disk in the 3 x 3 cells around `cell`.
+  template <class F>
+  void for_each_neighbour(int cell, F&& f) const {
+    const CellNeighbours& nb = neighbours_[cell];
+    for (int q = 0; q < nb.n; ++q) {
+      const std::uint32_t* members = grid_.begin(nb.cell[q]);
+      for (std::uint32_t k = 0; k < grid_.count(nb.cell[q]); ++k)
+        f(members[k], disks_[members[k]], Vec2{shift_x_[nb.sx[q] + 1], shift_y_[nb.sy[q] + 1]});
+    }
+  }
+
   // --- events
   void predict(std::uint32_t i);
   void schedule_tick();
@@ -152,6 +164,7 @@ class SimulationImpl {
   void try_reinsert(std::uint32_t i);
 
   // --- frames
+  void fill_counters(Diagnostics& dg) const;
   void start_window();
   void finish_frame();
 
@@ -171,6 +184,7 @@ class SimulationImpl {
   std::uint32_t tick_key_;
   CellGrid grid_;
   std::vector<CellNeighbours> neighbours_;
+  double shift_x_[3], shift_y_[3];  // image shift of -1, 0, +1 periods
   Rng rng_;
 
   // cumulative counters
@@ -236,6 +250,8 @@ SimulationImpl::SimulationImpl(const SceneDesc& scene)
   if ((px_ && grid_.nx() < 3) || (py_ && grid_.ny() < 3))
     throw Error(fmt::format("a periodic box must be at least 3 largest diameters wide ({:g} x {:g}, diameter {:g})",
                             width_, height_, dmax));
+  shift_x_[0] = -width_, shift_x_[1] = 0.0, shift_x_[2] = width_;
+  shift_y_[0] = -height_, shift_y_[1] = 0.0, shift_y_[2] = height_;
   neighbours_.resize(grid_.cells());
   for (int c = 0; c < grid_.cells(); ++c) {
     CellNeighbours& nb = neighbours_[c];
@@ -254,8 +270,8 @@ SimulationImpl::SimulationImpl(const SceneDesc& scene)
           cy -= sy * grid_.ny();
         }
         nb.cell[nb.n] = cy * grid_.nx() + cx;
-        nb.sx[nb.n] = sx * width_;
-        nb.sy[nb.n] = sy * height_;
+        nb.sx[nb.n] = static_cast<std::int8_t>(sx);
+        nb.sy[nb.n] = static_cast<std::int8_t>(sy);
         ++nb.n;
       }
   }
@@ -345,7 +361,7 @@ void SimulationImpl::predict(std::uint32_t i) {
   const CellNeighbours& nb = neighbours_[d.cell];
   for (int q = 0; q < nb.n; ++q) {
     const int c = nb.cell[q];
-    const double shift_x = nb.sx[q] - rx, shift_y = nb.sy[q] - ry;
+    const double shift_x = shift_x_[nb.sx[q] + 1] - rx, shift_y = shift_y_[nb.sy[q] + 1] - ry;
     const std::uint32_t* members = grid_.begin(c);
     const std::uint32_t count = grid_.count(c);
     for (std::uint32_t k = 0; k < count; ++k) {
@@ -543,24 +559,12 @@ void SimulationImpl::try_reinsert(std::uint32_t i) {
   for (int attempt = 0; attempt < kReinsertAttempts; ++attempt) {
     const double x = px_ ? rng_.uniform(0.0, width_) : rng_.uniform(d.r, width_ - d.r);
     const int c = grid_.cell_of(x, y);
-    const int ix = grid_.ix(c), iy = grid_.iy(c);
     bool free = true;
-    for (int oy = -1; oy <= 1 && free; ++oy) {
-      const int cy = iy + oy;
-      if (cy < 0 || cy >= grid_.ny()) continue;
-      for (int ox = -1; ox <= 1 && free; ++ox) {
-        int cx = ix + ox;
-        if (px_) cx = (cx + grid_.nx()) % grid_.nx();
-        if (cx < 0 || cx >= grid_.nx()) continue;
-        const int cc = cy * grid_.nx() + cx;
-        for (std::uint32_t k = 0; k < grid_.count(cc) && free; ++k) {
-          const Disk& o = disks_[grid_.begin(cc)[k]];
-          const Vec2 dr = min_image(pos(o) - Vec2{x, y});
-          const double sig = d.r + o.r;
-          if (norm2(dr) <= sig * sig * (1.0 + 1e-9)) free = false;
-        }
-      }
-    }
+    for_each_neighbour(c, [&](std::uint32_t, const Disk& o, Vec2 shift) {
+      const Vec2 dr = pos(o) + shift - Vec2{x, y};
+      const double sig = d.r + o.r;
+      if (norm2(dr) <= sig * sig * (1.0 + 1e-9)) free = false;
+    });
     if (!free) continue;
     const Vec2 v = scene_.reinsert_zero_velocity ? Vec2{0, 0} : Vec2{d.vx, d.vy};
     set_motion(d, {x, y}, v);
@@ -659,13 +663,7 @@ void SimulationImpl::finish_frame() {
   Diagnostics& dg = frame_.diag;
   dg.kinetic_energy = ke_start_;
   dg.potential_energy = pe_start_;
-  dg.events = events_done_;
-  dg.collisions = collisions_;
-  dg.wall_collisions = wall_collisions_;
-  dg.exits = exits_;
-  dg.reflections = reflections_;
-  dg.reinsertions = reinsertions_;
-  dg.window_collisions = window_collisions_;
+  fill_counters(dg);
   const double whole = 1.0 / (tau * width_ * height_);
   for (int k = 0; k < 4; ++k) dg.stress[k] = whole_stress_[k] * whole;
 }
@@ -784,22 +782,9 @@ double SimulationImpl::max_overlap() const {
     const Disk& d = disks_[i];
     if (d.cell < 0) continue;
     const Vec2 pi = pos(d);
-    const int ix = grid_.ix(d.cell), iy = grid_.iy(d.cell);
-    for (int oy = -1; oy <= 1; ++oy)
-      for (int ox = -1; ox <= 1; ++ox) {
-        int cx = ix + ox, cy = iy + oy;
-        if (px_) cx = (cx + grid_.nx()) % grid_.nx();
-        if (py_) cy = (cy + grid_.ny()) % grid_.ny();
-        if (cx < 0 || cx >= grid_.nx() || cy < 0 || cy >= grid_.ny()) continue;
-        const int c = cy * grid_.nx() + cx;
-        for (std::uint32_t k = 0; k < grid_.count(c); ++k) {
-          const std::uint32_t j = grid_.begin(c)[k];
-          if (j <= i) continue;
-          const Disk& o = disks_[j];
-          const Vec2 dr = min_image(pos(o) - pi);
-          worst = std::max(worst, d.r + o.r - norm(dr));
-        }
-      }
+    for_each_neighbour(d.cell, [&](std::uint32_t j, const Disk& o, Vec2 shift) {
+      if (j > i) worst = std::max(worst, d.r + o.r - norm(pos(o) + shift - pi));
+    });
     // Walls and corners.
     if (!px_) worst = std::max({worst, d.r - pi.x, pi.x - (width_ - d.r)});
     if (!py_ && lid_) worst = std::max(worst, pi.y - (height_ - d.r));
@@ -838,6 +823,11 @@ Diagnostics SimulationImpl::diagnostics() const {
     dg.kinetic_energy += 0.5 * d.m * norm2(v);
     dg.potential_energy -= d.m * (gx_ * p.x + gy_ * p.y);
   }
+  fill_counters(dg);
+  return dg;
+}
+
+void SimulationImpl::fill_counters(Diagnostics& dg) const {
   dg.events = events_done_;
   dg.collisions = collisions_;
   dg.wall_collisions = wall_collisions_;
@@ -845,7 +835,6 @@ Diagnostics SimulationImpl::diagnostics() const {
   dg.reflections = reflections_;
   dg.reinsertions = reinsertions_;
   dg.window_collisions = window_collisions_;
-  return dg;
 }
 
 std::size_t SimulationImpl::bytes() const {
