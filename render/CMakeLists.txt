@@ -14,6 +14,10 @@ add_library(hopperflow::render_base ALIAS hopperflow_render_base)
 target_link_libraries(hopperflow_render_base
   PUBLIC hopperflow::core fmt::fmt
   PRIVATE PkgConfig::OSMESA PkgConfig::FFMPEG PNG::PNG Freetype::Freetype Threads::Threads)
+if(TARGET PkgConfig::EGL)  # optional second GL backend (EGL surfaceless)
+  target_link_libraries(hopperflow_render_base PRIVATE PkgConfig::EGL)
+  target_compile_definitions(hopperflow_render_base PRIVATE HOPPER_HAVE_EGL=1)
+endif()
 
 file(GLOB HOPPER_RENDER_FIGURE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/plot/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/figures/*.cpp

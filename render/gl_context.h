@@ -1,6 +1,8 @@
 #pragma once
 // GlContext — an off-screen OpenGL 3.3 core context of a fixed size, on Mesa's
-// OSMesa (llvmpipe). It refuses any renderer but llvmpipe (softpipe is ~70x
+// OSMesa (llvmpipe; default) or EGL surfaceless (same Mesa, `backend = EGL` or
+// HOPPER_GL_BACKEND=egl). Drawing always goes to the context's own framebuffer
+// object, so both backends behave the same. It refuses any renderer but llvmpipe (softpipe is ~70x
 // slower) unless HOPPER_ALLOW_SOFTPIPE=1, and sets GALLIUM_DRIVER=llvmpipe if
 // the environment does not choose. With samples > 1 drawing goes to a
 // multisampled framebuffer that read_pixels() resolves.
@@ -21,8 +23,15 @@
 
 namespace hopperflow::render {
 
+enum class GlBackend {
+  Auto,    // HOPPER_GL_BACKEND=osmesa|egl if set, else OSMesa
+  OSMesa,  // OSMesaCreateContextAttribs, core profile 3.3
+  EGL,     // EGL_PLATFORM_SURFACELESS_MESA (no window system), core profile 3.3
+};
+
 struct GlOptions {
-  int samples = 1;  // MSAA samples (1 = none; shapes are antialiased in the shader anyway)
+  int samples = 1;                      // MSAA samples (1 = none; shapes are antialiased in the shader anyway)
+  GlBackend backend = GlBackend::Auto;
 };
 
 class GlContext {
@@ -39,6 +48,7 @@ class GlContext {
   int samples() const;
   const std::string& renderer() const;  // GL_RENDERER, e.g. "llvmpipe (LLVM 15.0.6, 256 bits)"
   const std::string& version() const;   // GL_VERSION
+  GlBackend backend() const;            // OSMesa or EGL (never Auto)
 
   void make_current();
   // Binds the framebuffer to draw into (the multisampled one if samples > 1).

@@ -169,3 +169,22 @@ TEST(Canvas, EdgedDiskKeepsCoverageAndDarkensItsRim) {
   EXPECT_EQ(img.at(50, 50)[0], 255);
   EXPECT_NEAR(img.at(50 + 18, 50)[0], 0.6 * 255, 3);  // inside the rim
 }
+
+TEST(GlContext, EglSurfacelessBackendDrawsTheSameDisk) {
+  GlContext egl(120, 100, {.backend = GlBackend::EGL});
+  EXPECT_EQ(egl.backend(), GlBackend::EGL);
+  EXPECT_NE(egl.renderer().find("llvmpipe"), std::string::npos) << egl.renderer();
+  Canvas ce(egl);
+  ce.clear({0, 0, 0, 1});
+  ce.circle({55.25, 47.5}, 21, {1, 1, 1, 1});
+  const Image a = ce.read();
+  GlContext os(120, 100, {.backend = GlBackend::OSMesa});
+  Canvas co(os);
+  co.clear({0, 0, 0, 1});
+  co.circle({55.25, 47.5}, 21, {1, 1, 1, 1});
+  const Image b = co.read();
+  EXPECT_EQ(a.pixels, b.pixels);  // same Mesa, same shader: identical pixels
+  const Moments m = red_moments(a);
+  EXPECT_NEAR(m.mass / (std::numbers::pi * 441), 1.0, 0.03);
+  EXPECT_NEAR(m.cx, 55.25, 0.2);
+}
