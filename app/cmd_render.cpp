@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <optional>
 
@@ -50,6 +51,11 @@ void run_render(RenderArgs& a) {
   m.t0 = a.t0;
   m.t1 = a.t1;
   m.output = a.output;
+  const std::string ext = std::filesystem::path(a.output).extension().string();
+  if (a.frame && ext != ".png") throw Error(fmt::format("-o {}: --frame writes a PNG; name it *.png", a.output));
+  if (!a.frame && ext == ".png")
+    throw Error(fmt::format("-o {}: a movie is not a .png; use --frame T for one PNG or --codec png -o DIR for a PNG "
+                            "sequence", a.output));
   io::RunReader run(a.run);
   if (a.frame) {
     const auto rep = render::render_snapshot(run, *a.frame, a.output, m);
