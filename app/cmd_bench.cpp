@@ -6,6 +6,8 @@
 #include <fmt/core.h>
 #include <fmt/ranges.h>
 
+#include <time.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -34,9 +36,10 @@ struct BenchScene {
 struct BenchResult {
   BenchScene bench;
   double warmup_seconds = 0, warmup_sim_time = 0;
-  std::vector<double> rates;  // collisions / s per repeat
+  std::vector<double> rates;       // collisions per CPU second of this thread, per repeat
+  std::vector<double> wall_rates;  // collisions per wall-clock second, per repeat
   std::vector<double> events_per_collision;
-  double median = 0;
+  double median = 0, wall_median = 0;
   double engine_bytes_per_disk = 0, rss_bytes_per_disk = 0;
 };
 
@@ -53,6 +56,14 @@ double resident_bytes() {
     f.ignore(4096, '\n');
   }
   return 0;
+}
+
+// CPU time of the calling thread: unlike wall time it is not inflated when
+// other processes share the core, so it measures the engine, not the load.
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
 double median(std::vector<double> v) {
@@ -134,12 +145,18 @@ BenchResult run_bench(const BenchScene& b, int repeats, bool verbose) {
   const double chunk = std::max(1e-3, static_cast<double>(b.collisions) / per_time / 20.0);
   for (int k = 0; k < repeats; ++k) {
     engine::Simulation sim = warm.clone();
+    const double cpu0 = thread_cpu_seconds();
     const engine::RunStats st = run_collisions(sim, b.collisions, chunk);
-    r.rates.push_back(static_cast<double>(st.collisions) / st.wall_seconds);
+    const double cpu = thread_cpu_seconds() - cpu0;
+    r.rates.push_back(static_cast<double>(st.collisions) / cpu);
+    r.wall_rates.push_back(static_cast<double>(st.collisions) / st.wall_seconds);
     r.events_per_collision.push_back(static_cast<double>(st.events) / static_cast<double>(st.collisions));
-    if (verbose) fmt::print(stderr, "  {} repeat {}: {:.3g} collisions/s\n", b.name, k + 1, r.rates.back());
+    if (verbose)
+      fmt::print(stderr, "  {} repeat {}: {:.3g} collisions/s CPU, {:.3g} wall\n", b.name, k + 1, r.rates.back(),
+                 r.wall_rates.back());
   }
   r.median = median(r.rates);
+  r.wall_median = median(r.wall_rates);
   return r;
 }
 
@@ -178,6 +195,8 @@ void add_bench_command(CLI::App& app) {
         s["particles"] = r.bench.scene.n;
         s["collisions_per_second"] = r.median;
         s["repeats"] = r.rates;
+        s["collisions_per_wall_second"] = r.wall_median;
+        s["repeats_wall"] = r.wall_rates;
         s["collisions_per_repeat"] = r.bench.collisions;
         s["events_per_collision"] = median(r.events_per_collision);
         s["warmup_sim_time"] = r.warmup_sim_time;
@@ -189,16 +208,16 @@ void add_bench_command(CLI::App& app) {
       fmt::print("{}\n", j.dump(2));
       return;
     }
-    fmt::print("{:<14} {:>8} {:>14} {:>22} {:>10} {:>12} {:>10}\n", "scene", "N", "collisions/s", "min..max",
-               "events/coll", "bytes/disk", "warm-up");
+    fmt::print("{:<14} {:>8} {:>14} {:>20} {:>12} {:>12} {:>12} {:>10}\n", "scene", "N", "collisions/s", "min..max",
+               "(wall)", "events/coll", "bytes/disk", "warm-up");
     for (const BenchResult& r : results) {
       const auto [lo, hi] = std::minmax_element(r.rates.begin(), r.rates.end());
-      fmt::print("{:<14} {:>8} {:>14.4g} {:>22} {:>10.3f} {:>12.0f} {:>9.3g}s\n", r.bench.name, r.bench.scene.n,
-                 r.median, fmt::format("{:.3g}..{:.3g}", *lo, *hi), median(r.events_per_collision),
+      fmt::print("{:<14} {:>8} {:>14.4g} {:>20} {:>12.4g} {:>12.3f} {:>12.0f} {:>9.3g}s\n", r.bench.name, r.bench.scene.n,
+                 r.median, fmt::format("{:.3g}..{:.3g}", *lo, *hi), r.wall_median, median(r.events_per_collision),
                  r.engine_bytes_per_disk, r.warmup_seconds);
     }
-    fmt::print("median of {} repeats of {} collisions each (--quick: {}); bytes/disk = engine allocations "
-               "(RSS growth: {})\n",
+    fmt::print("collisions/s: median over {} repeats of {} collisions each, per CPU second of the engine thread "
+               "(wall-clock rate in '(wall)'; --quick: {}); bytes/disk = engine allocations (RSS growth: {})\n",
                repeats, opt->quick ? "3e5" : "3e6-4e6", opt->quick ? "yes" : "no",
                fmt::join([&] {
                  std::vector<std::string> v;

@@ -255,25 +255,27 @@ SimulationImpl::SimulationImpl(const SceneDesc& scene)
   neighbours_.resize(grid_.cells());
   for (int c = 0; c < grid_.cells(); ++c) {
     CellNeighbours& nb = neighbours_[c];
-    for (int oy = -1; oy <= 1; ++oy)
-      for (int ox = -1; ox <= 1; ++ox) {
-        int cx = grid_.ix(c) + ox, cy = grid_.iy(c) + oy;
-        int sx = 0, sy = 0;
-        if (cx < 0 || cx >= grid_.nx()) {
-          if (!px_) continue;
-          sx = cx < 0 ? -1 : 1;
-          cx -= sx * grid_.nx();
-        }
-        if (cy < 0 || cy >= grid_.ny()) {
-          if (!py_) continue;
-          sy = cy < 0 ? -1 : 1;
-          cy -= sy * grid_.ny();
-        }
-        nb.cell[nb.n] = cy * grid_.nx() + cx;
-        nb.sx[nb.n] = static_cast<std::int8_t>(sx);
-        nb.sy[nb.n] = static_cast<std::int8_t>(sy);
-        ++nb.n;
+    // Own cell first: the likeliest partner sets a tight bound early, so the
+    // sqrt of most later candidates is skipped.
+    static constexpr int kOrder[9][2] = {{0, 0}, {-1, 0}, {1, 0}, {0, -1}, {0, 1}, {-1, -1}, {1, -1}, {-1, 1}, {1, 1}};
+    for (const auto& [ox, oy] : kOrder) {
+      int cx = grid_.ix(c) + ox, cy = grid_.iy(c) + oy;
+      int sx = 0, sy = 0;
+      if (cx < 0 || cx >= grid_.nx()) {
+        if (!px_) continue;
+        sx = cx < 0 ? -1 : 1;
+        cx -= sx * grid_.nx();
       }
+      if (cy < 0 || cy >= grid_.ny()) {
+        if (!py_) continue;
+        sy = cy < 0 ? -1 : 1;
+        cy -= sy * grid_.ny();
+      }
+      nb.cell[nb.n] = cy * grid_.nx() + cx;
+      nb.sx[nb.n] = static_cast<std::int8_t>(sx);
+      nb.sy[nb.n] = static_cast<std::int8_t>(sy);
+      ++nb.n;
+    }
   }
   if (hopper_) {
     corner_[0] = {open_lo_, 0.0};
