@@ -74,32 +74,22 @@ double median(std::vector<double> v) {
 
 std::vector<BenchScene> scenes(bool quick) {
   std::vector<BenchScene> out;
-  {
-    BenchScene b;
-    b.name = "paper_hopper";
-    b.description = "paper hopper, N = 1000, opening 6, frames every 0.05 with fields and pairs";
-    b.scene = engine::paper_hopper(1e9);
-    b.warmup_time = quick ? 2.0 : 5.0;
-    b.collisions = quick ? 300'000 : 3'000'000;
-    out.push_back(b);
-  }
-  {
-    BenchScene b;
-    b.name = "gas_1000";
-    b.description = "elastic monodisperse gas, phi = 0.70, periodic, no gravity, N = 1000";
-    b.scene = engine::elastic_gas(1000, 0.70, 1e9);
-    b.warmup_collisions_per_disk = quick ? 20 : 100;
-    b.collisions = quick ? 300'000 : 4'000'000;
-    out.push_back(b);
-  }
-  {
-    BenchScene b;
-    b.name = "gas_100000";
-    b.description = "elastic monodisperse gas, phi = 0.70, periodic, no gravity, N = 100000";
-    b.scene = engine::elastic_gas(100'000, 0.70, 1e9);
-    b.warmup_collisions_per_disk = quick ? 5 : 30;
-    b.collisions = quick ? 300'000 : 4'000'000;
-    out.push_back(b);
+  BenchScene hopper;
+  hopper.name = "paper_hopper";
+  hopper.description = "paper hopper, N = 1000, opening 6, frames every 0.05 with fields and pairs";
+  hopper.scene = engine::paper_hopper(1e9);
+  hopper.warmup_time = quick ? 2.0 : 5.0;
+  hopper.collisions = quick ? 300'000 : 3'000'000;
+  out.push_back(hopper);
+  // Elastic gas: equilibrated for a number of collisions per disk, then measured.
+  for (const auto& [n, warm] : {std::pair<std::int64_t, double>{1000, 100}, {100'000, 30}}) {
+    BenchScene gas;
+    gas.name = fmt::format("gas_{}", n);
+    gas.description = fmt::format("elastic monodisperse gas, phi = 0.70, periodic, no gravity, N = {}", n);
+    gas.scene = engine::elastic_gas(n, 0.70, 1e9);
+    gas.warmup_collisions_per_disk = quick ? warm / 5 : warm;
+    gas.collisions = quick ? 300'000 : 4'000'000;
+    out.push_back(gas);
   }
   return out;
 }

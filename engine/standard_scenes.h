@@ -15,7 +15,7 @@ inline SceneDesc elastic_gas(std::int64_t n, double phi, double duration = 10.0)
   SceneDesc s;
   s.name = "gas";
   s.n = n;
-  s.species = {{1.0, 1.0}};
+  s.species.assign(1, Species{1.0, 1.0});
   const double side = std::sqrt(n * M_PI / 4.0 / phi);
   s.width = s.height = side;
   s.periodic_x = s.periodic_y = true;
