@@ -172,6 +172,42 @@ TEST(Simulation, FreeFallFollowsParabolaAndHitsFloorOnTime) {
   EXPECT_EQ(sim.diagnostics().wall_collisions, 1u);
 }
 
+TEST(Simulation, DiskBouncesOffOpeningCornerByTheWallRule) {
+  // One disk falls onto the left corner of the opening (7, 0) with horizontal
+  // offset 0.3: contact at centre height 0.4, normal (0.6, 0.8).
+  SceneDesc s;
+  s.n = 1;
+  s.species = {{1.0, 1.0}};
+  s.temperature = 0;
+  s.duration = 20;
+  s.tau = 0.01;
+  Simulation sim(s);
+  const double x0 = 7.3, y0 = 5.0;
+  sim.set_state({{x0, y0}}, {{0.0, 0.0}});
+  const double t_hit = std::sqrt(2 * (y0 - 0.4));
+  sim.run_until(t_hit - 1e-9, {});
+  EXPECT_EQ(sim.diagnostics().wall_collisions, 0u);
+  Frame after;
+  bool got = false;
+  sim.run_until(t_hit + 0.05, [&](const Frame& f) {
+    if (!got && f.time > t_hit) {
+      after = f;
+      got = true;
+    }
+  });
+  ASSERT_TRUE(got);
+  EXPECT_EQ(sim.diagnostics().wall_collisions, 1u);
+  const Vec2 n{0.6, 0.8}, v{0.0, -t_hit};
+  const double vn = dot(v, n);
+  const Vec2 vt = v - vn * n;
+  const Vec2 v_out = s.wall_tangential * vt + (-s.wall_normal * vn) * n;  // e_w = mu = 0.8 here
+  const double dt = after.time - t_hit;
+  EXPECT_NEAR(after.velocity[0].x, v_out.x, 1e-9);
+  EXPECT_NEAR(after.velocity[0].y, v_out.y - dt, 1e-9);
+  EXPECT_NEAR(after.position[0].x, x0 + v_out.x * dt, 1e-9);
+  EXPECT_NEAR(after.position[0].y, 0.4 + v_out.y * dt - 0.5 * dt * dt, 1e-9);
+}
+
 TEST(Simulation, SameSeedGivesBitIdenticalFrames) {
   SceneDesc s = paper_hopper(1.5);
   Simulation a(s), b(s);
