@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstdint>
 #include <csignal>
 #include <filesystem>
 
@@ -83,6 +84,33 @@ class ProgressLine {
   bool quiet_, tty_, shown_ = false;
 };
 
+// Warns once when a hopper has had no exit for a long time: a jammed pile is a
+// physical outcome (small openings jam, paper §III), not an engine fault, but
+// it makes very many low-speed collisions per time unit, so the user should know.
+class JamWatch {
+ public:
+  JamWatch(const SceneDesc& scene, bool quiet)
+      : active_(!quiet && scene.base == BaseKind::Hopper && !scene.periodic_y), opening_(scene.opening) {}
+  void see(const Frame& f, ProgressLine& progress) {
+    if (!active_ || warned_) return;
+    if (f.diag.exits != exits_) exits_ = f.diag.exits, since_ = f.time;
+    if (f.time - since_ < kQuietTime) return;
+    progress.end();
+    fmt::print(stderr,
+               "hopper run: warning: no disk has left through the opening since t = {:.1f}: the hopper has "
+               "probably jammed (opening A = {:g}); a jammed pile keeps making many slow collisions. "
+               "Ctrl-C keeps the frames so far.\n",
+               since_, opening_);
+    warned_ = true;
+  }
+
+ private:
+  static constexpr double kQuietTime = 10.0;  // time units without an exit
+  bool active_, warned_ = false;
+  double opening_, since_ = 0.0;
+  std::uint64_t exits_ = 0;
+};
+
 io::RunStatus status_of(const engine::RunStats& st) {
   io::RunStatus s;
   s.frames = st.frames;
@@ -112,7 +140,8 @@ void run_command(const RunOptions& opt) {
   {
     StopSignals signals;
     try {
-      stats = sim.run([&](const Frame& f) { writer.append(f), last = f.diag; }, &g_stop,
+      JamWatch jam(scene, opt.quiet);
+      stats = sim.run([&](const Frame& f) { writer.append(f), last = f.diag, jam.see(f, progress); }, &g_stop,
                       [&](const engine::Progress& p) { progress.show(p); });
     } catch (const Error& e) {
       progress.end();
