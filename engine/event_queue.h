@@ -76,10 +76,18 @@ class EventQueue {
       const std::uint32_t first = kArity * i + 1;
       if (first >= n) break;
       const std::uint32_t last = first + kArity < n ? first + kArity : n;
+      // Branch-free minimum of the children (conditional moves): the
+      // comparisons are data-random, and mispredicted branches cost more
+      // than the whole sift otherwise.
       std::uint32_t best = first;
-      for (std::uint32_t c = first + 1; c < last; ++c)
-        if (heap_[c].time < heap_[best].time) best = c;
-      if (!(heap_[best].time < e.time)) break;
+      double best_time = heap_[first].time;
+      for (std::uint32_t c = first + 1; c < last; ++c) {
+        const double t = heap_[c].time;
+        const bool less = t < best_time;
+        best = less ? c : best;
+        best_time = less ? t : best_time;
+      }
+      if (!(best_time < e.time)) break;
       place(i, heap_[best]);
       i = best;
     }
