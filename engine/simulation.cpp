@@ -367,19 +367,18 @@ void SimulationImpl::predict(std::uint32_t i) {
     const std::uint32_t* members = grid_.begin(c);
     const std::uint32_t count = grid_.count(c);
     for (std::uint32_t k = 0; k < count; ++k) {
-      const std::uint32_t j = members[k];
-      if (j == i) continue;
+      const std::uint32_t j = members[k];  // j == i gives dr = dv = 0, b = 0: skipped below
       const Disk& o = disks[j];
       const double dvx = o.vx - dvx_i, dvy = o.vy - dvy_i;
       const double drx = o.x + o.vx * s + shift_x;
       const double dry = o.y + o.vy * s + shift_y;
       const double b = drx * dvx + dry * dvy;
-      if (b >= 0.0) continue;  // receding
       const double sigma = dr_i + o.r;
       const double c2 = drx * drx + dry * dry - sigma * sigma;
-      // The contact time is at least c2 / (-2 b): skip the sqrt and division
-      // for candidates that cannot beat the best event found so far.
-      if (c2 > best * (-2.0 * b)) continue;
+      // Skip receding pairs and (the contact time being at least c2 / (-2 b))
+      // pairs that cannot beat the best event so far. One combined test: it
+      // is "skip" for most candidates, so the branch predicts well.
+      if ((b >= 0.0) | (c2 > best * (-2.0 * b))) continue;
       const double t = disk_disk_time({drx, dry}, {dvx, dvy}, sigma);
       if (t < best) {
         best = t;
