@@ -76,7 +76,8 @@ void reproduce(const ReproduceOptions& opt) {
       std::vector<std::string> args{"run", opt.scene, "-o", out.string(),
                                     "--set", fmt::format("hopper.opening={}", a),
                                     "--set", fmt::format("run.seed={}", seed),
-                                    "--set", fmt::format("name=\"A{:g} seed {}\"", a, seed)};
+                                    // one name per opening: seeds of an opening are one ensemble
+                                    "--set", fmt::format("name=\"A{:g}\"", a)};
       if (opt.duration > 0) {
         args.insert(args.end(), {"--set", fmt::format("run.duration={}", opt.duration), "--set",
                                  fmt::format("analysis.discard={}", opt.duration / 2)});
