@@ -108,7 +108,7 @@ void add_render_command(CLI::App& app) {
   cmd->add_option("--colormap", m.colormap, "Disk colormap: viridis, magma, inferno, plasma, cividis")
       ->capture_default_str();
   cmd->add_option("--color-range", args->color_range,
-                  "Disk colour range in collisions per unit time: auto (2nd-98th percentile) or LO,HI")
+                  "Disk colour range in collisions per unit time: auto (2nd-98th percentile of disks away from the side walls) or LO,HI")
       ->capture_default_str();
   cmd->add_option("--collision-window", m.collision_window,
                   "Time over which disk collisions are counted (0: one frame spacing, 1/frames-per-time)")

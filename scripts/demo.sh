@@ -7,9 +7,10 @@ scripts/install-deps.sh
 scripts/build.sh
 H=build/app/hopper
 mkdir -p out/demo
+rm -f out/demo/run.h5.part
 $H run scenes/demo.toml -o out/demo/run.h5
 $H info out/demo/run.h5
 $H analyze out/demo/run.h5 -o out/demo/tables
-$H render out/demo/run.h5 -o out/demo/flow.mp4
+$H render out/demo/run.h5 -o out/demo/flow.mp4 --overlay vy --chains
 $H figures out/demo/run.h5 -o out/demo/figures
 echo "demo: wrote out/demo/{run.h5,flow.mp4,tables/,figures/}"

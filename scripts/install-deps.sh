@@ -11,11 +11,14 @@ missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
+SUDO=""; [[ $(id -u) -ne 0 ]] && SUDO=sudo
 if ((${#missing[@]})); then
   echo "install-deps: installing ${missing[*]}"
-  SUDO=""; [[ $(id -u) -ne 0 ]] && SUDO=sudo
   $SUDO apt-get update
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y --no-install-recommends "${missing[@]}"
 else
+  # Refresh the package lists anyway (CI starts with apt-get update), but a
+  # machine that already has everything must not fail for want of a network.
+  $SUDO apt-get update -qq || echo "install-deps: apt-get update failed; all packages are present, continuing"
   echo "install-deps: all packages present"
 fi

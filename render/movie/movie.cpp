@@ -220,18 +220,28 @@ class MovieData {
 };
 
 // Colour ranges fixed for the whole movie.
-void choose_ranges(const MovieData& data, const MovieOptions& opt, HopperViewStyle& style, MovieReport& rep) {
+// The automatic disk range uses bulk disks only (centres more than the
+// scene's wall_margin from a side wall): rattlers pinned in the stagnant
+// corners collide ~10x more often than the flowing bulk and would otherwise
+// squeeze the bulk's chains into the bottom of the colormap.
+void choose_ranges(const io::RunReader& run, const MovieData& data, const MovieOptions& opt,
+                   HopperViewStyle& style, MovieReport& rep) {
   if (opt.color_range) {
     style.disk_lo = opt.color_range->first;
     style.disk_hi = opt.color_range->second;
   } else {
-    std::vector<double> all;
+    const SceneDesc& scene = run.scene();
+    const double margin = scene.periodic_x ? 0.0 : scene.wall_margin;
+    std::vector<double> all, bulk;
     const std::int64_t stride = std::max<std::int64_t>(1, data.size() / 400);  // at most ~400 frames sampled
     for (std::int64_t k = 0; k < data.size(); k += stride) {
       const auto v = data.frequency(data.collisions(k), k);
+      const auto pos = run.read_positions(data.frame(k));
       all.insert(all.end(), v.begin(), v.end());
+      for (std::size_t i = 0; i < v.size() && i < pos.size(); ++i)
+        if (pos[i].x > margin && pos[i].x < scene.width - margin) bulk.push_back(v[i]);
     }
-    std::tie(style.disk_lo, style.disk_hi) = percentile_range(all, 0.02, 0.98);
+    std::tie(style.disk_lo, style.disk_hi) = percentile_range(bulk.size() >= 10 ? bulk : all, 0.02, 0.98);
   }
   if (!(style.disk_hi > style.disk_lo))
     throw Error(fmt::format("--color-range {},{} is empty", style.disk_lo, style.disk_hi));
@@ -342,7 +352,7 @@ MovieReport render_movie(const io::RunReader& run, const MovieOptions& options,
   rep.frames = data.size();
   rep.t0 = data.t0();
   rep.t1 = data.t1();
-  choose_ranges(data, opt, style, rep);
+  choose_ranges(run, data, opt, style, rep);
 
   GlContext gl(opt.width, opt.height, {.samples = opt.samples});
   rep.renderer = gl.renderer();
@@ -394,7 +404,7 @@ MovieReport render_snapshot(const io::RunReader& run, double time, const std::fi
   MovieReport rep;
   rep.frames = 1;
   rep.t0 = rep.t1 = data.time(0);
-  choose_ranges(data, opt, style, rep);
+  choose_ranges(run, data, opt, style, rep);
   GlContext gl(opt.width, opt.height, {.samples = opt.samples});
   rep.renderer = gl.renderer();
   HopperView view(gl, run.scene(), style);

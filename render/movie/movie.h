@@ -7,7 +7,7 @@
 // (t0..t1 inclusive); each shows the nearest stored trajectory frame. Disks
 // are coloured by their collision frequency (collisions per unit time) over
 // `collision_window` starting at that frame's window; the colour range is
-// fixed for the whole movie (2nd–98th percentile over all rendered frames, or
+// fixed for the whole movie (2nd–98th percentile of bulk disks over the rendered frames, or
 // given). The overlay is a running mean of the box field over
 // `overlay_window` centred on the frame (velocities weighted by the disk
 // count of each window; boxes that held no disk are left blank).
@@ -38,7 +38,7 @@ struct MovieOptions {
   double frames_per_time = 10;                     // movie frames per unit of simulation time
   std::optional<double> t0, t1;                    // time range (default: all stored positions)
   std::string colormap = "viridis";                // disks
-  std::optional<std::pair<double, double>> color_range;  // disks; default auto (2nd–98th percentile)
+  std::optional<std::pair<double, double>> color_range;  // disks; default auto (2nd–98th percentile of bulk disks)
   double collision_window = 0;                     // time over which collisions are counted; 0 = 1/frames_per_time
   std::string overlay;                             // "" | vx | vy | sxx | sxy | syy | phi
   double overlay_alpha = 0.45;
