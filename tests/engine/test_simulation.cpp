@@ -29,6 +29,17 @@ double frame_overlap(const Frame& f, const std::vector<double>& radius, const Sc
 
 double kinetic(const Simulation& sim) { return sim.diagnostics().kinetic_energy; }
 
+// Paper hopper box with n monodisperse (d = 1) disks at rest.
+SceneDesc small_disks(std::int64_t n, double duration, double tau) {
+  SceneDesc s;
+  s.n = n;
+  s.species = {{1.0, 1.0}};
+  s.temperature = 0;
+  s.duration = duration;
+  s.tau = tau;
+  return s;
+}
+
 }  // namespace
 
 TEST(Simulation, ElasticGasConservesEnergyAndMomentum) {
@@ -146,14 +157,8 @@ TEST(Simulation, FramesAreConsistent) {
 }
 
 TEST(Simulation, FreeFallFollowsParabolaAndHitsFloorOnTime) {
-  SceneDesc s;
-  s.n = 1;
-  s.species = {{1.0, 1.0}};
+  SceneDesc s = small_disks(1, 20, 0.25);
   s.base = BaseKind::Closed;
-  s.temperature = 0;
-  s.duration = 20;
-  s.tau = 0.25;
-  s.gravity = {0.0, -1.0};
   Simulation sim(s);
   const Vec2 p0{7.0, 50.0}, v0{0.3, 0.5};
   sim.set_state({p0}, {v0});
@@ -175,12 +180,7 @@ TEST(Simulation, FreeFallFollowsParabolaAndHitsFloorOnTime) {
 TEST(Simulation, DiskBouncesOffOpeningCornerByTheWallRule) {
   // One disk falls onto the left corner of the opening (7, 0) with horizontal
   // offset 0.3: contact at centre height 0.4, normal (0.6, 0.8).
-  SceneDesc s;
-  s.n = 1;
-  s.species = {{1.0, 1.0}};
-  s.temperature = 0;
-  s.duration = 20;
-  s.tau = 0.01;
+  SceneDesc s = small_disks(1, 20, 0.01);
   Simulation sim(s);
   const double x0 = 7.3, y0 = 5.0;
   sim.set_state({{x0, y0}}, {{0.0, 0.0}});
@@ -356,15 +356,13 @@ TEST(Simulation, GeneralScenes) {
 TEST(Simulation, BlockedReinsertionIsRetriedNeverLost) {
   // A narrow box with a wide outlet: disks re-inserted at rest near the lid
   // block the next insertions for a while, so some disks must wait.
-  SceneDesc s;
-  s.n = 90;
-  s.species = {{1.0, 1.0}};
+  SceneDesc s = small_disks(90, 10.0, 0.05);
+  s.temperature = 0.01;
   s.width = 8;
   s.height = 12;
   s.opening = 5;
   s.reflect_probability = 0.0;
   s.reinsert_zero_velocity = true;
-  s.duration = 10.0;
   s.pairs_every = 0;
   Simulation sim(s);
   std::uint64_t most_pending = 0, pending_at_start = 0;
