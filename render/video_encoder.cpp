@@ -4,6 +4,7 @@ extern "C" {
 #include <libavcodec/avcodec.h>
 #include <libavformat/avformat.h>
 #include <libavutil/opt.h>
+#include <libswscale/swscale.h>
 }
 
 #include <algorithm>
@@ -21,36 +22,6 @@ Codec parse_codec(std::string_view name) {
 }
 
 namespace {
-
-// RGBA (full range) -> YUV 4:2:0, BT.709 matrix, limited range (the tags the
-// stream carries); chroma is the mean of each 2x2 block. Fixed point x 2^16:
-// Y = 16 + 219/255 (0.2126 R + 0.7152 G + 0.0722 B), Cb, Cr = 128 + 224/255 (...).
-// 2.8 ms per 1080p frame here against 6.1 ms for libswscale's generic path.
-void rgba_to_yuv420_bt709(const Image& img, std::uint8_t* Y, int ys, std::uint8_t* U, int us, std::uint8_t* V, int vs) {
-  constexpr int kYR = 11966, kYG = 40254, kYB = 4064;
-  constexpr int kUR = -6596, kUG = -22189, kUB = 28784;
-  constexpr int kVR = 28784, kVG = -26145, kVB = -2639;
-  const int w = img.width, h = img.height;
-  for (int y = 0; y < h; y += 2) {
-    const std::uint8_t* r0 = img.pixels.data() + static_cast<std::size_t>(y) * w * 4;
-    const std::uint8_t* r1 = y + 1 < h ? r0 + static_cast<std::size_t>(w) * 4 : r0;
-    std::uint8_t* y0 = Y + static_cast<std::size_t>(y) * ys;
-    std::uint8_t* y1 = y + 1 < h ? y0 + ys : y0;
-    std::uint8_t* u = U + static_cast<std::size_t>(y / 2) * us;
-    std::uint8_t* v = V + static_cast<std::size_t>(y / 2) * vs;
-    for (int x = 0; x < w; ++x) {
-      y0[x] = static_cast<std::uint8_t>((kYR * r0[4 * x] + kYG * r0[4 * x + 1] + kYB * r0[4 * x + 2] + (16 << 16) + 32768) >> 16);
-      y1[x] = static_cast<std::uint8_t>((kYR * r1[4 * x] + kYG * r1[4 * x + 1] + kYB * r1[4 * x + 2] + (16 << 16) + 32768) >> 16);
-    }
-    for (int x = 0; x < w / 2; ++x) {
-      const int R = r0[8 * x] + r0[8 * x + 4] + r1[8 * x] + r1[8 * x + 4];
-      const int G = r0[8 * x + 1] + r0[8 * x + 5] + r1[8 * x + 1] + r1[8 * x + 5];
-      const int B = r0[8 * x + 2] + r0[8 * x + 6] + r1[8 * x + 2] + r1[8 * x + 6];
-      u[x] = static_cast<std::uint8_t>((kUR * R + kUG * G + kUB * B + (512 << 16) + 131072) >> 18);
-      v[x] = static_cast<std::uint8_t>((kVR * R + kVG * G + kVB * B + (512 << 16) + 131072) >> 18);
-    }
-  }
-}
 
 std::string av_error(int code) {
   char buf[AV_ERROR_MAX_STRING_SIZE] = {};
@@ -71,6 +42,17 @@ struct VideoEncoder::Impl {
   AVStream* stream = nullptr;
   AVFrame* frame = nullptr;
   AVPacket* packet = nullptr;
+  SwsContext* sws = nullptr;  // RGBA (full range) -> YUV 4:2:0 BT.709 limited range, the stream's tags
+
+  void open_converter() {
+    sws = sws_getContext(opt.width, opt.height, AV_PIX_FMT_RGBA, opt.width, opt.height, AV_PIX_FMT_YUV420P,
+                         SWS_BILINEAR, nullptr, nullptr, nullptr);
+    if (!sws) fail("libswscale cannot convert RGBA to yuv420p at this size");
+    const int* bt709 = sws_getCoefficients(SWS_CS_ITU709);
+    // src range 1 = full (PNG-like RGBA), dst range 0 = limited (tv), no brightness/contrast change.
+    if (sws_setColorspaceDetails(sws, bt709, 1, bt709, 0, 0, 1 << 16, 1 << 16) < 0)
+      fail("libswscale refused the BT.709 colour details");
+  }
 
   [[noreturn]] void fail(const std::string& what, int code = 0) const {
     throw Error(code ? fmt::format("{}: {}: {}", path.string(), what, av_error(code))
@@ -151,6 +133,8 @@ struct VideoEncoder::Impl {
   }
 
   void close_ffmpeg() {
+    sws_freeContext(sws);
+    sws = nullptr;
     av_frame_free(&frame);
     av_packet_free(&packet);
     avcodec_free_context(&codec);
@@ -212,8 +196,10 @@ void VideoEncoder::add_frame(const Image& image) {
   }
   int rc = av_frame_make_writable(m.frame);
   if (rc < 0) m.fail("frame buffer not writable", rc);
-  rgba_to_yuv420_bt709(image, m.frame->data[0], m.frame->linesize[0], m.frame->data[1], m.frame->linesize[1],
-                       m.frame->data[2], m.frame->linesize[2]);
+  if (!m.sws) m.open_converter();
+  const std::uint8_t* src[1] = {image.pixels.data()};
+  const int src_stride[1] = {4 * image.width};
+  sws_scale(m.sws, src, src_stride, 0, image.height, m.frame->data, m.frame->linesize);
   m.frame->pts = m.frames++;
   rc = avcodec_send_frame(m.codec, m.frame);
   if (rc < 0) m.fail("encoder refused a frame", rc);
