@@ -7,6 +7,7 @@
 
 #include "analysis/batch.h"
 #include "analysis/tables.h"
+#include "app/analysis_cli.h"
 #include "app/commands.h"
 #include "core/error.h"
 
@@ -18,19 +19,11 @@ struct AnalyzeArgs {
   std::string output;
   bool keep_going = false;
   bool quiet = false;
-  std::vector<double> region_y;
-  std::optional<double> wall_margin, discard;
-  analysis::AnalysisOptions options;
+  AnalysisCli analysis;
 };
 
 void run_analyze(AnalyzeArgs& a) {
-  auto& o = a.options;
-  if (!a.region_y.empty()) {
-    o.region_y0 = a.region_y[0];
-    o.region_y1 = a.region_y[1];
-  }
-  o.wall_margin = a.wall_margin;
-  o.discard = a.discard;
+  const analysis::AnalysisOptions o = a.analysis.resolved();
   analysis::BatchResult batch;
   try {
     batch = analysis::analyze_files(a.files, o, a.keep_going, [&](const std::string& line) {
@@ -61,20 +54,10 @@ void add_analyze_command(CLI::App& app) {
   cmd->add_option("-o,--output", args->output, "Output directory for the CSV tables and summary.json")->required();
   cmd->add_flag("--keep-going", args->keep_going, "Analyse the other files when one fails (exit status 1 still)");
   cmd->add_flag("-q,--quiet", args->quiet, "Print only where the tables went");
-  cmd->add_option("--region-y", args->region_y, "Analysis region y0,y1 [d] (default: the run's analysis.region_y)")
-      ->delimiter(',')
-      ->expected(2);
-  cmd->add_option("--wall-margin", args->wall_margin, "Width excluded at each side wall [d] (default: the run's)");
-  cmd->add_option("--discard", args->discard, "Transient dropped before analysis [time] (default: the run's)");
-  auto& o = args->options;
-  cmd->add_option("--max-lag", o.max_lag,
-                  "Largest autocorrelation lag [time] (default 10, lowered to half a block for short runs)")
-      ->each([&o](const std::string&) { o.max_lag_auto = false; });
-  cmd->add_option("--beta", o.beta, "Fixed stretched-exponential exponent")->capture_default_str();
+  args->analysis.add_to(cmd);
+  auto& o = args->analysis.options;
   cmd->add_option("--top-fraction", o.top_fraction, "Fraction of disks kept as frequent colliders")
       ->capture_default_str();
-  cmd->add_option("--blocks", o.blocks, "Contiguous time blocks for error bars and bootstrap")->capture_default_str();
-  cmd->add_option("--bootstrap", o.bootstrap, "Bootstrap resamples of the blocks")->capture_default_str();
   cmd->add_option("--chain-windows", o.chain_windows, "At most this many windows (after discard) for chains")
       ->capture_default_str();
   cmd->callback([args] { run_analyze(*args); });

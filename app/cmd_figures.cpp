@@ -6,10 +6,11 @@
 #include <filesystem>
 #include <memory>
 
+#include "analysis/batch.h"
 #include "analysis/results.h"
+#include "app/analysis_cli.h"
 #include "app/commands.h"
 #include "core/error.h"
-#include "io/run_reader.h"
 #include "render/figures/figures.h"
 
 namespace hopperflow::app {
@@ -21,18 +22,13 @@ struct FiguresArgs {
   int width = 1200;
   double scale = 1.0;
   bool quiet = false;
-  std::vector<double> region_y;
-  std::optional<double> wall_margin, discard;
-  analysis::AnalysisOptions options;
+  AnalysisCli analysis;
 };
 
 void run_figures(FiguresArgs& a) {
   if (a.width < 600 || a.width > 8000) throw Error(fmt::format("--width must be in [600, 8000] px, got {}", a.width));
   if (!(a.scale >= 0.5 && a.scale <= 4)) throw Error(fmt::format("--scale must be in [0.5, 4], got {:g}", a.scale));
-  auto& o = a.options;
-  if (!a.region_y.empty()) o.region_y0 = a.region_y[0], o.region_y1 = a.region_y[1];
-  o.wall_margin = a.wall_margin;
-  o.discard = a.discard;
+  analysis::AnalysisOptions o = a.analysis.resolved();
   o.chain_windows = 0;  // no figure shows chains
   if (!(o.beta > 0)) throw Error(fmt::format("--beta must be > 0, got {:g}", o.beta));
   if (!(o.max_lag > 0)) throw Error(fmt::format("--max-lag must be > 0, got {:g}", o.max_lag));
@@ -44,20 +40,9 @@ void run_figures(FiguresArgs& a) {
   if (ec || !std::filesystem::is_directory(dir))
     throw Error(fmt::format("{}: cannot create output directory ({})", a.output, ec ? ec.message() : "not a directory"));
 
-  std::vector<analysis::RunAnalysis> runs;
-  for (const auto& file : a.files) {
-    const auto start = std::chrono::steady_clock::now();
-    try {
-      io::RunReader run(file);
-      runs.push_back(analysis::analyze_run(run, o));
-    } catch (const Error& e) {
-      std::string why = e.what();
-      throw Error(why.find(file) == std::string::npos ? file + ": analysis failed: " + why : why);
-    }
-    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (!a.quiet) fmt::print("analysed {} ({} frames) in {:.2f} s\n", file, runs.back().frames, secs);
-  }
-  const auto sweep = analysis::analyze_sweep(std::move(runs));
+  const auto sweep = analysis::analyze_files(a.files, o, false, [&](const std::string& line) {
+                       if (!a.quiet) fmt::print("{}\n", line);
+                     }).sweep;
   auto plans = render::figures::plan_figures(sweep);
 
   // Everything scales with the width; --scale enlarges text, lines and markers on top.
@@ -97,17 +82,7 @@ void add_figures_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--scale", args->scale, "Extra factor on text, line and marker sizes")->capture_default_str();
   cmd->add_flag("-q,--quiet", args->quiet, "Print only skipped figures and where the figures went");
-  cmd->add_option("--region-y", args->region_y, "Analysis region y0,y1 [d] (default: the run's analysis.region_y)")
-      ->delimiter(',')
-      ->expected(2);
-  cmd->add_option("--wall-margin", args->wall_margin, "Width excluded at each side wall [d] (default: the run's)");
-  cmd->add_option("--discard", args->discard, "Transient dropped before analysis [time] (default: the run's)");
-  auto& o = args->options;
-  cmd->add_option("--max-lag", o.max_lag, "Largest autocorrelation lag [time] (default 10, lowered for short runs)")
-      ->each([&o](const std::string&) { o.max_lag_auto = false; });
-  cmd->add_option("--beta", o.beta, "Fixed stretched-exponential exponent")->capture_default_str();
-  cmd->add_option("--blocks", o.blocks, "Contiguous time blocks for error bars")->capture_default_str();
-  cmd->add_option("--bootstrap", o.bootstrap, "Bootstrap resamples of the blocks")->capture_default_str();
+  args->analysis.add_to(cmd);
   cmd->callback([args] { run_figures(*args); });
 }
 
