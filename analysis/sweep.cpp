@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
+#include <string>
 
 #include "analysis/fit.h"
 #include "analysis/results.h"
@@ -63,6 +65,29 @@ struct Series {
   }
 };
 
+
+// The paper's region is where the time-averaged flow is uniform. If the dense
+// column ends inside the chosen region (a dilute, accelerating zone above the
+// pile), correlations mix two regimes: say so, with where it happens.
+std::optional<std::string> region_uniformity_warning(const RunAnalysis& r) {
+  const auto& m = r.fields;
+  const auto& g = m.grid;
+  if (m.phi.size() != g.size() || r.region.rows() < 2 || r.region.columns() < 1) return std::nullopt;
+  double lo = 1e300, hi = -1e300, y_lo = 0;
+  for (int iy = r.region.iy0; iy <= r.region.iy1; ++iy) {
+    double sum = 0;
+    for (int ix = r.region.ix0; ix <= r.region.ix1; ++ix) sum += m.phi[g.index(ix, iy)];
+    const double row = sum / r.region.columns();
+    if (row < lo) lo = row, y_lo = g.y_center(iy);
+    hi = std::max(hi, row);
+  }
+  if (!(hi > 0) || lo >= 0.75 * hi) return std::nullopt;
+  return fmt::format(
+      "{}: the analysis region y in [{:g}, {:g}] is not uniform: the time-averaged area fraction drops from {:.2f} "
+      "to {:.2f} (at y = {:g}); the dense column ends inside the region — choose --region-y within it",
+      r.path, r.region.y0, r.region.y1, hi, lo, y_lo);
+}
+
 }  // namespace
 
 SweepAnalysis analyze_sweep(std::vector<RunAnalysis> runs) {
@@ -72,6 +97,9 @@ SweepAnalysis analyze_sweep(std::vector<RunAnalysis> runs) {
   });
   sw.runs = std::move(runs);
   const auto& R = sw.runs;
+
+  for (const auto& r : R)
+    if (auto w = region_uniformity_warning(r)) sw.warnings.push_back(*w);
 
   for (std::size_t i = 0; i < R.size(); ++i) {
     if (sw.ensembles.empty() || std::abs(R[i].opening - sw.ensembles.back().opening) > 1e-9) {
