@@ -75,11 +75,31 @@ struct Event {
   std::uint8_t aux = 0;
 };
 
+constexpr std::uint32_t kNoDisk = 0xFFFFFFFFu;
 constexpr double kRebaseInterval = 1.0;  // longest s = t - t_ref between re-basings
 constexpr double kReinsertRetry = 0.01;  // time until a blocked re-insertion is retried
 constexpr int kReinsertAttempts = 100;
 constexpr std::uint64_t kCheckEvery = 4096;          // stop flag, clock
 constexpr std::uint64_t kWatchdogEvery = 1ull << 24;  // sim-time progress check
+constexpr std::int64_t kStormSample = 4 * 4096;        // events recorded to describe a storm
+
+struct StormEvent {
+  std::uint32_t key, partner;
+  Kind kind;
+  std::uint8_t aux;
+};
+
+const char* kind_name(Kind k) {
+  switch (k) {
+    case Kind::Disk: return "disk";
+    case Kind::Cell: return "cell crossing";
+    case Kind::Wall: return "wall";
+    case Kind::Corner: return "corner";
+    case Kind::Outlet: return "outlet";
+    case Kind::Reinsert: return "re-insertion";
+    default: return "none";
+  }
+}
 
 }  // namespace
 
@@ -89,6 +109,7 @@ class SimulationImpl {
   RunStats run(double t_end, const Simulation::FrameSink& sink, const std::atomic<bool>* stop,
                const Simulation::ProgressSink& progress);
   double max_overlap() const;
+  std::string describe_storm(const std::vector<StormEvent>& log) const;
   Diagnostics diagnostics() const;
   std::size_t bytes() const;
   void set_state(const std::vector<Vec2>& position, const std::vector<Vec2>& velocity);
@@ -154,7 +175,9 @@ class SimulationImpl {
   }
 
   // --- events
-  void predict(std::uint32_t i);
+  // Schedules disk i's earliest event. `exclude` (a disk id) is left out of
+  // the disk–disk candidates: see do_disk_disk's round-off case.
+  void predict(std::uint32_t i, std::uint32_t exclude = kNoDisk);
   void schedule_tick();
   void do_disk_disk(std::uint32_t i, std::uint32_t j);
   void do_cell(std::uint32_t i, std::uint8_t dir);
@@ -312,7 +335,7 @@ void SimulationImpl::schedule_tick() {
   queue_.update(tick_key_, t);
 }
 
-void SimulationImpl::predict(std::uint32_t i) {
+void SimulationImpl::predict(std::uint32_t i, std::uint32_t exclude) {
   const Disk& d = disks_[i];
   const Vec2 p = pos(d), v = vel(d);
   double best = kNever;
@@ -378,7 +401,7 @@ void SimulationImpl::predict(std::uint32_t i) {
       // Skip receding pairs and (the contact time being at least c2 / (-2 b))
       // pairs that cannot beat the best event so far. One combined test: it
       // is "skip" for most candidates, so the branch predicts well.
-      if ((b >= 0.0) | (c2 > best * (-2.0 * b))) continue;
+      if ((b >= 0.0) | (c2 > best * (-2.0 * b)) | (j == exclude)) continue;
       const double t = disk_disk_time({drx, dry}, {dvx, dvy}, sigma);
       if (t < best) {
         best = t;
@@ -412,8 +435,14 @@ void SimulationImpl::do_disk_disk(std::uint32_t i, std::uint32_t j) {
   const Vec2 n = (1.0 / dist) * dr;
   Vec2 va = vel(a), vb = vel(b);
   const PairImpulse p = collide_disks(va, vb, a.m, b.m, n, disk_law_);
-  if (p.impulse == 0.0) {  // re-check failed: grazing/receding by round-off
-    predict(i);
+  if (p.impulse == 0.0) {
+    // Grazing or receding by round-off: the prediction (reference-time
+    // values) saw the pair approaching, the velocities now say it is not.
+    // Re-predicting plainly would find the same pair at the same time again
+    // — an event storm at a frozen time (seen in a paper run: a corner disk
+    // on the floor against the wall). Leave j out of this one prediction;
+    // the pair is looked at again after either disk's next event.
+    predict(i, j);
     return;
   }
   // Velocity jumps at fixed position: the reference-time values shift by dv and -dv s.
@@ -677,6 +706,8 @@ RunStats SimulationImpl::run(double t_end, const Simulation::FrameSink& sink, co
   std::uint64_t events_at_progress = events_done_;
   std::uint64_t since_check = 0, since_watchdog = 0;
   double watchdog_time = now_;
+  std::int64_t storm_left = 0;
+  std::vector<StormEvent> storm;
   RunStats st;
   const std::uint64_t events_start = events_done_, coll_start = collisions_;
   std::int64_t frames = 0;
@@ -704,6 +735,7 @@ RunStats SimulationImpl::run(double t_end, const Simulation::FrameSink& sink, co
     }
     if (s_ > kRebaseInterval) rebase();
     const Event ev = events_[key];
+    if (storm_left > 0) storm.push_back({key, ev.partner, ev.kind, ev.aux});
     switch (ev.kind) {
       case Kind::Disk:
         if (disks_[ev.partner].counter != ev.partner_counter) {
@@ -756,15 +788,17 @@ RunStats SimulationImpl::run(double t_end, const Simulation::FrameSink& sink, co
         events_at_progress = events_done_;
       }
       since_watchdog += kCheckEvery;
-      if (since_watchdog >= kWatchdogEvery) {
-        if (now_ - watchdog_time < 1e-7) {
-          st.interrupted = true;
-          st.stop_reason = fmt::format(
-              "watchdog: simulated time stuck near t = {:.9g} over {} events (event storm)", now_, since_watchdog);
-          break;
-        }
-        since_watchdog = 0;
-        watchdog_time = now_;
+      if (storm_left > 0 && (storm_left -= kCheckEvery) <= 0) {
+        st.interrupted = true;
+        st.stop_reason = fmt::format("watchdog: simulated time stuck near t = {:.9g} over {} events (event storm: {})",
+                                     now_, since_watchdog, describe_storm(storm));
+        break;
+      }
+      if (storm_left == 0 && since_watchdog >= kWatchdogEvery) {
+        // Stuck: record a few thousand more events so the message can say
+        // which disks and which kinds of event the storm is made of.
+        if (now_ - watchdog_time < 1e-7) storm_left = kStormSample;
+        else since_watchdog = 0, watchdog_time = now_;
       }
     }
   }
@@ -774,6 +808,37 @@ RunStats SimulationImpl::run(double t_end, const Simulation::FrameSink& sink, co
   st.collisions = collisions_ - coll_start;
   st.wall_seconds = elapsed();
   return st;
+}
+
+// "disk 12 (wall 2) x 5000, disk 12 with disk 40 x 3000, ..." at the current time.
+std::string SimulationImpl::describe_storm(const std::vector<StormEvent>& log) const {
+  struct Tally {
+    StormEvent e;
+    int n;
+  };
+  std::vector<Tally> tally;
+  for (const auto& e : log) {
+    auto it = std::find_if(tally.begin(), tally.end(), [&](const Tally& t) {
+      return t.e.key == e.key && t.e.kind == e.kind && (e.kind != Kind::Disk || t.e.partner == e.partner) &&
+             t.e.aux == e.aux;
+    });
+    if (it == tally.end()) tally.push_back({e, 1});
+    else ++it->n;
+    if (tally.size() > 64) break;
+  }
+  std::sort(tally.begin(), tally.end(), [](const Tally& a, const Tally& b) { return a.n > b.n; });
+  std::string out;
+  for (std::size_t k = 0; k < tally.size() && k < 4; ++k) {
+    const auto& e = tally[k].e;
+    const Disk& d = disks_[e.key < disks_.size() ? e.key : 0];
+    const Vec2 p = d.cell >= 0 ? pos(d) : Vec2{d.x, d.y}, v = d.cell >= 0 ? vel(d) : Vec2{d.vx, d.vy};
+    out += fmt::format("{}disk {} at ({:.9g}, {:.9g}) v = ({:.3g}, {:.3g}) r = {:g}: {} ", k ? "; " : "", e.key, p.x,
+                       p.y, v.x, v.y, d.r, kind_name(e.kind));
+    if (e.kind == Kind::Disk) out += fmt::format("with disk {} ", e.partner);
+    else out += fmt::format("{} ", int(e.aux));
+    out += fmt::format("x {} of {}", tally[k].n, log.size());
+  }
+  return out;
 }
 
 double SimulationImpl::max_overlap() const {
