@@ -382,3 +382,39 @@ TEST(Simulation, BlockedReinsertionIsRetriedNeverLost) {
   EXPECT_EQ(d.reflections, 0u);
   EXPECT_LT(sim.max_overlap(), 1e-9);
 }
+
+// Regression (found in a full paper run at t = 259.35): a touching pair that
+// the prediction sees approaching by round-off (dr·dv < 0) while the
+// collision re-check sees it receding (dv·n >= 0) was re-predicted onto the
+// same event at the same time forever. Build exactly such a pair and check
+// the run goes on.
+TEST(Simulation, PairApproachingOnlyByRoundOffDoesNotFreezeTime) {
+  // Search contact directions and nearly tangential velocities for a case
+  // where the two floating-point signs disagree and the pair overlaps by round-off.
+  const Vec2 p0{10.0, 30.0};
+  Vec2 p1{}, dv{};
+  bool found = false;
+  for (int k = 1; k < 2'000'000 && !found; ++k) {
+    const double th = 0.1 + 1e-6 * k, eps = -1e-20 * (1 + k % 97);
+    p1 = p0 + Vec2{std::cos(th), std::sin(th)};
+    const Vec2 dr = p1 - p0;  // what the engine computes from the stored positions
+    dv = 1e-4 * Vec2{-dr.y, dr.x} + eps * dr;
+    const double b = dr.x * dv.x + dr.y * dv.y;
+    const double c = dr.x * dr.x + dr.y * dr.y - 1.0;
+    const double dist = std::sqrt(dr.x * dr.x + dr.y * dr.y);
+    const Vec2 n = (1.0 / dist) * dr;
+    const double vn = dv.x * n.x + dv.y * n.y;
+    found = b < 0.0 && vn >= 0.0 && c <= 0.0;
+  }
+  ASSERT_TRUE(found) << "no round-off pair found: the test would prove nothing";
+
+  SceneDesc s = small_disks(2, 1.0, 0.1);
+  s.base = BaseKind::Closed;
+  s.gravity = {0.0, 0.0};
+  Simulation sim(s);
+  sim.set_state({p0, p1}, {{0.0, 0.0}, dv});
+  const RunStats st = sim.run_until(0.5, {});
+  EXPECT_FALSE(st.interrupted) << st.stop_reason;
+  EXPECT_GE(sim.time(), 0.5);
+  EXPECT_LT(st.events, 1000u);  // a few cell crossings, not a storm
+}
