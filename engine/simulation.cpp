@@ -76,6 +76,9 @@ struct Event {
 };
 
 constexpr std::uint32_t kNoDisk = 0xFFFFFFFFu;
+// Normal relative speeds below this fraction of the disks' speeds are
+// round-off (doubles carry ~1e-16): treated as grazing, not as a collision.
+constexpr double kGrazingSpeed = 1e-12;
 constexpr double kRebaseInterval = 1.0;  // longest s = t - t_ref between re-basings
 constexpr double kReinsertRetry = 0.01;  // time until a blocked re-insertion is retried
 constexpr int kReinsertAttempts = 100;
@@ -434,17 +437,19 @@ void SimulationImpl::do_disk_disk(std::uint32_t i, std::uint32_t j) {
   const double dist = norm(dr);
   const Vec2 n = (1.0 / dist) * dr;
   Vec2 va = vel(a), vb = vel(b);
-  const PairImpulse p = collide_disks(va, vb, a.m, b.m, n, disk_law_);
-  if (p.impulse == 0.0) {
-    // Grazing or receding by round-off: the prediction (reference-time
-    // values) saw the pair approaching, the velocities now say it is not.
-    // Re-predicting plainly would find the same pair at the same time again
-    // — an event storm at a frozen time (seen in a paper run: a corner disk
-    // on the floor against the wall). Leave j out of this one prediction;
-    // the pair is looked at again after either disk's next event.
+  // Grazing, or approaching only by round-off: the prediction (reference-time
+  // values) saw the pair approaching, but the normal relative speed now is
+  // >= 0 or at round-off level of the speeds — an impulse that small does not
+  // change the velocities, so re-predicting plainly finds the same pair at
+  // the same time again: an event storm at a frozen time (seen in a paper
+  // run: a corner disk on the floor against the wall). Leave j out of this
+  // one prediction; the pair is looked at again after either disk's next event.
+  const double vn = dot(vb - va, n);
+  if (!(-vn > kGrazingSpeed * (norm(va) + norm(vb)))) {
     predict(i, j);
     return;
   }
+  const PairImpulse p = collide_disks(va, vb, a.m, b.m, n, disk_law_);
   // Velocity jumps at fixed position: the reference-time values shift by dv and -dv s.
   const Vec2 dva = va - vel(a), dvb = vb - vel(b);
   a.vx += dva.x;

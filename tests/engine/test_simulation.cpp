@@ -385,26 +385,30 @@ TEST(Simulation, BlockedReinsertionIsRetriedNeverLost) {
 
 // Regression (found in a full paper run at t = 259.35): a touching pair that
 // the prediction sees approaching by round-off (dr·dv < 0) while the
-// collision re-check sees it receding (dv·n >= 0) was re-predicted onto the
-// same event at the same time forever. Build exactly such a pair and check
-// the run goes on.
-TEST(Simulation, PairApproachingOnlyByRoundOffDoesNotFreezeTime) {
+// collision re-check sees it receding (dv·n >= 0), or approaching only at
+// round-off level (an impulse too small to change any velocity), was
+// re-predicted onto the same event at the same time forever. Build such
+// pairs and check the run goes on.
+void expect_round_off_pair_does_not_freeze_time(bool receding_in_recheck) {
   // Search contact directions and nearly tangential velocities for a case
-  // where the two floating-point signs disagree and the pair overlaps by round-off.
-  const Vec2 p0{10.0, 30.0};
-  Vec2 p1{}, dv{};
+  // where the floating-point signs come out as wanted and the pair overlaps by round-off.
+  // Both disks move (as in a flowing pile): an impulse at round-off level of
+  // their speeds then leaves both velocities unchanged.
+  const Vec2 p0{10.0, 30.0}, v0{0.3, -0.4};
+  Vec2 p1{}, v1{};
   bool found = false;
   for (int k = 1; k < 2'000'000 && !found; ++k) {
-    const double th = 0.1 + 1e-6 * k, eps = -1e-20 * (1 + k % 97);
+    const double th = 0.1 + 1e-6 * k, eps = -1e-18 * (1 + k % 97);
     p1 = p0 + Vec2{std::cos(th), std::sin(th)};
     const Vec2 dr = p1 - p0;  // what the engine computes from the stored positions
-    dv = 1e-4 * Vec2{-dr.y, dr.x} + eps * dr;
+    v1 = v0 + (1e-4 * Vec2{-dr.y, dr.x} + eps * dr);
+    const Vec2 dv = v1 - v0;
     const double b = dr.x * dv.x + dr.y * dv.y;
     const double c = dr.x * dr.x + dr.y * dr.y - 1.0;
     const double dist = std::sqrt(dr.x * dr.x + dr.y * dr.y);
     const Vec2 n = (1.0 / dist) * dr;
     const double vn = dv.x * n.x + dv.y * n.y;
-    found = b < 0.0 && vn >= 0.0 && c <= 0.0;
+    found = b < 0.0 && c <= 0.0 && (receding_in_recheck ? vn >= 0.0 : vn < 0.0);
   }
   ASSERT_TRUE(found) << "no round-off pair found: the test would prove nothing";
 
@@ -412,9 +416,12 @@ TEST(Simulation, PairApproachingOnlyByRoundOffDoesNotFreezeTime) {
   s.base = BaseKind::Closed;
   s.gravity = {0.0, 0.0};
   Simulation sim(s);
-  sim.set_state({p0, p1}, {{0.0, 0.0}, dv});
+  sim.set_state({p0, p1}, {v0, v1});
   const RunStats st = sim.run_until(0.5, {});
   EXPECT_FALSE(st.interrupted) << st.stop_reason;
   EXPECT_GE(sim.time(), 0.5);
   EXPECT_LT(st.events, 1000u);  // a few cell crossings, not a storm
 }
+
+TEST(Simulation, PairRecedingInTheRecheckDoesNotFreezeTime) { expect_round_off_pair_does_not_freeze_time(true); }
+TEST(Simulation, PairApproachingOnlyByRoundOffDoesNotFreezeTime) { expect_round_off_pair_does_not_freeze_time(false); }
