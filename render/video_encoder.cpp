@@ -164,6 +164,7 @@ VideoEncoder::VideoEncoder(const std::filesystem::path& path, VideoOptions optio
       if (!std::filesystem::create_directory(m.tmp, ec)) m.fail(fmt::format("cannot create directory '{}'", m.tmp.string()));
     } else {
       m.open_ffmpeg(metadata);
+      m.open_converter();
     }
   } catch (...) {
     m.close_ffmpeg();
@@ -196,7 +197,6 @@ void VideoEncoder::add_frame(const Image& image) {
   }
   int rc = av_frame_make_writable(m.frame);
   if (rc < 0) m.fail("frame buffer not writable", rc);
-  if (!m.sws) m.open_converter();
   const std::uint8_t* src[1] = {image.pixels.data()};
   const int src_stride[1] = {4 * image.width};
   sws_scale(m.sws, src, src_stride, 0, image.height, m.frame->data, m.frame->linesize);

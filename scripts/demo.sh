@@ -7,7 +7,6 @@ scripts/install-deps.sh
 scripts/build.sh
 H=build/app/hopper
 mkdir -p out/demo
-rm -f out/demo/run.h5.part
 $H run scenes/demo.toml -o out/demo/run.h5
 $H info out/demo/run.h5
 $H analyze out/demo/run.h5 -o out/demo/tables
