@@ -115,6 +115,7 @@ class SimulationImpl {
   std::string describe_storm(const std::vector<StormEvent>& log) const;
   Diagnostics diagnostics() const;
   std::size_t bytes() const;
+  WorkCounters work() const { return {collisions_, events_done_, stale_, crossings_, predictions_}; }
   void set_state(const std::vector<Vec2>& position, const std::vector<Vec2>& velocity);
 
   SceneDesc scene_;
@@ -214,6 +215,7 @@ class SimulationImpl {
   Rng rng_;
 
   // cumulative counters
+  std::uint64_t predictions_ = 0, crossings_ = 0;
   std::uint64_t events_done_ = 0, stale_ = 0, collisions_ = 0, wall_collisions_ = 0, exits_ = 0,
                 reflections_ = 0, reinsertions_ = 0;
 
@@ -339,6 +341,7 @@ void SimulationImpl::schedule_tick() {
 }
 
 void SimulationImpl::predict(std::uint32_t i, std::uint32_t exclude) {
+  ++predictions_;
   const Disk& d = disks_[i];
   const Vec2 p = pos(d), v = vel(d);
   double best = kNever;
@@ -489,6 +492,7 @@ void SimulationImpl::do_disk_disk(std::uint32_t i, std::uint32_t j) {
 
 void SimulationImpl::do_cell(std::uint32_t i, std::uint8_t dir) {
   Disk& d = disks_[i];
+  ++crossings_;
   int ix = grid_.ix(d.cell), iy = grid_.iy(d.cell);
   grid_.remove(i, d.cell);
   switch (dir) {  // crossing a periodic boundary shifts the stored trajectory by one period
@@ -943,5 +947,6 @@ void Simulation::set_state(const std::vector<Vec2>& position, const std::vector<
 Diagnostics Simulation::diagnostics() const { return impl_->diagnostics(); }
 double Simulation::max_overlap() const { return impl_->max_overlap(); }
 std::size_t Simulation::bytes_allocated() const { return impl_->bytes(); }
+WorkCounters Simulation::work() const { return impl_->work(); }
 
 }  // namespace hopperflow::engine

@@ -38,6 +38,15 @@ struct RunStats {
   std::string stop_reason;        // "" if completed; else why (signal, watchdog, wall limit)
 };
 
+// Where the engine's work goes (cumulative; `hopper bench` prints it per collision).
+struct WorkCounters {
+  std::uint64_t collisions = 0;    // disk–disk collisions executed
+  std::uint64_t events = 0;        // events executed (all kinds, stale ones excluded)
+  std::uint64_t stale = 0;         // popped events whose partner had changed (lazy invalidation)
+  std::uint64_t crossings = 0;     // cell-boundary crossings
+  std::uint64_t predictions = 0;   // neighbourhood scans (full predictions)
+};
+
 class SimulationImpl;
 
 class Simulation {
@@ -79,6 +88,7 @@ class Simulation {
   // Largest pair overlap sigma - |r_ij| now (<= 0: no overlap), over all disks.
   double max_overlap() const;
   std::size_t bytes_allocated() const;  // heap memory held by the engine state
+  WorkCounters work() const;
 
  private:
   explicit Simulation(std::unique_ptr<SimulationImpl> impl);
