@@ -1,6 +1,8 @@
 #pragma once
-// CellGrid — the cell list: nx * ny cells at least one largest diameter wide,
-// so a disk can only touch disks in its own and the 8 neighbouring cells.
+// CellGrid — the cell list: nx * ny cells at least `min_size` wide, so points
+// closer than that are in the same or one of the 8 neighbouring cells. The
+// engine files neighbour-box centres here (min_size = dmax + 2h) and scans it
+// only to rebuild a neighbour list, to re-insert a disk or to check overlaps.
 // Each cell holds disk ids in a fixed-capacity slot array (no pointer chasing);
 // the capacity is the packing bound for the cell size and grows if ever
 // exceeded (e.g. many disks above an open lid share the unbounded top row).

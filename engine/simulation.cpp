@@ -2,13 +2,15 @@
 //   1. pop the earliest (time, key) from the EventQueue; key = disk id, or
 //      the frame-tick key N;
 //   2. a disk's event names what it hits (another disk, a wall, a corner,
-//      the outlet, a cell boundary, or a pending re-insertion); a disk–disk
+//      the outlet, the edge of its neighbour box, or a pending re-insertion); a disk–disk
 //      event carries the partner's event counter at prediction time — if the
 //      partner has changed since (counter bumped), the event is stale: the
 //      disk is re-predicted and nothing else happens (lazy invalidation);
 //   3. otherwise the positions of the disks involved are evaluated at the
 //      event time, the collision rule applied, counters bumped, and only those disks
 //      re-predicted (one scheduled event per disk: its earliest);
+//      Only disks in a disk's neighbour list (engine/neighbour_lists.h) are
+//      candidates; leaving its neighbour box rebuilds that list;
 //   4. a frame tick closes the window [t, t + tau]: the Frame is filled and
 //      handed to the sink, and the snapshot for the next window is taken.
 // Time: trajectories are stored relative to a reference time t_ref that is
@@ -30,6 +32,7 @@
 #include "engine/collision_rules.h"
 #include "engine/event_queue.h"
 #include "engine/initial_state.h"
+#include "engine/neighbour_lists.h"
 #include "engine/pair_counter.h"
 #include "engine/predictors.h"
 #include "engine/rng.h"
@@ -51,13 +54,23 @@ struct Disk {
   double r;
   double m;
   std::uint32_t counter;  // bumped whenever the trajectory jumps (collision, re-insertion)
-  std::int32_t cell;      // -1 while waiting for re-insertion
+  std::int32_t cell;      // grid cell of the neighbour-box centre; -1 while waiting for re-insertion
 };
 static_assert(sizeof(Disk) == 56);
 
-enum class Kind : std::uint8_t { None, Disk, Cell, Wall, Corner, Outlet, Reinsert };
+// A disk's neighbour box: the square of half-width h around the position it
+// had when its neighbour list was built. The disk stays inside until its
+// box-exit event, which rebuilds the list around the new position. `near`
+// says which walls and opening corners a disk inside the box can reach.
+struct NeighbourBox {
+  double cx, cy;
+  std::uint8_t near;
+};
+enum NearBits : std::uint8_t { kNearLeft = 1, kNearRight = 2, kNearFloor = 4, kNearLid = 8, kNearCorner0 = 16, kNearCorner1 = 32 };
+
+enum class Kind : std::uint8_t { None, Disk, BoxExit, Wall, Corner, Outlet, Reinsert };
 enum WallId : std::uint8_t { kLeft, kRight, kFloor, kLid };
-enum CellDir : std::uint8_t { kXLo, kXHi, kYLo, kYHi };
+enum BoxSide : std::uint8_t { kXLo, kXHi, kYLo, kYHi };
 
 // The cells a disk in a given cell can touch, with the periodic image shift
 // (in box lengths) to add to positions read from each.
@@ -79,6 +92,10 @@ constexpr std::uint32_t kNoDisk = 0xFFFFFFFFu;
 // Normal relative speeds below this fraction of the disks' speeds are
 // round-off (doubles carry ~1e-16): treated as grazing, not as a collision.
 constexpr double kGrazingSpeed = 1e-12;
+// Neighbour-box half-width, in smallest diameters. Smaller boxes mean shorter
+// lists but more frequent rebuilds: in `hopper bench` 0.1 is best for the dense
+// hopper (3.31e6 collisions/s), 0.3 for the gas (2.29e6); 0.25 is within 2% of both.
+constexpr double kBoxHalfWidth = 0.25;
 constexpr double kRebaseInterval = 1.0;  // longest s = t - t_ref between re-basings
 constexpr double kReinsertRetry = 0.01;  // time until a blocked re-insertion is retried
 constexpr int kReinsertAttempts = 100;
@@ -95,7 +112,7 @@ struct StormEvent {
 const char* kind_name(Kind k) {
   switch (k) {
     case Kind::Disk: return "disk";
-    case Kind::Cell: return "cell crossing";
+    case Kind::BoxExit: return "neighbour-box exit";
     case Kind::Wall: return "wall";
     case Kind::Corner: return "corner";
     case Kind::Outlet: return "outlet";
@@ -184,7 +201,13 @@ class SimulationImpl {
   void predict(std::uint32_t i, std::uint32_t exclude = kNoDisk);
   void schedule_tick();
   void do_disk_disk(std::uint32_t i, std::uint32_t j);
-  void do_cell(std::uint32_t i, std::uint8_t dir);
+  void do_box_exit(std::uint32_t i);
+  // Centres i's neighbour box on its position now (wrapping a periodic
+  // trajectory into the box), files it in the grid and links it with every
+  // disk whose box is within reach (both lists).
+  void rebuild(std::uint32_t i);
+  void place_box(std::uint32_t i);
+  void link(std::uint32_t i, bool only_higher_ids);
   void do_wall(std::uint32_t i, std::uint8_t wall);
   void do_corner(std::uint32_t i, std::uint8_t corner);
   void do_outlet(std::uint32_t i);
@@ -200,7 +223,7 @@ class SimulationImpl {
   bool px_, py_, lid_, hopper_, gravity_;
   double open_lo_ = 0, open_hi_ = 0;  // centre x range of the outlet
   Vec2 corner_[2];
-  int corner_col_[2] = {-10, -10};
+  double h_ = 0.1, reach_margin_ = 0;  // neighbour-box half-width; slack on every reach test
   ContactLaw disk_law_, wall_law_, lid_law_;
   double tau_;
   std::int64_t total_frames_;
@@ -209,9 +232,12 @@ class SimulationImpl {
   std::vector<Event> events_;
   EventQueue queue_;
   std::uint32_t tick_key_;
-  CellGrid grid_;
+  CellGrid grid_;  // of neighbour-box centres (cells >= dmax + 2h: pairs that can meet are in 3 x 3 cells)
   std::vector<CellNeighbours> neighbours_;
+  std::vector<NeighbourBox> boxes_;
+  NeighbourLists lists_;
   double shift_x_[3], shift_y_[3];  // image shift of -1, 0, +1 periods
+  double image_x_[9], image_y_[9];  // image shift by NeighbourLists::code
   Rng rng_;
 
   // cumulative counters
@@ -274,12 +300,21 @@ SimulationImpl::SimulationImpl(const SceneDesc& scene)
   radius_.resize(n);
   for (std::size_t i = 0; i < n; ++i) radius_[i] = 0.5 * s.species[species_[i]].diameter;
 
-  grid_ = CellGrid(width_, height_, dmax, px_, py_, n, dmin);
+  if (n > NeighbourLists::kMaxDisks) throw Error(fmt::format("particles.n = {} is too large", n));
+  h_ = kBoxHalfWidth * dmin;
+  reach_margin_ = 1e-9 * dmax;
+  // Box centres are at least dmin - 2h apart (each disk is within h of its own).
+  grid_ = CellGrid(width_, height_, dmax + 2.0 * h_ + 2.0 * reach_margin_, px_, py_, n, dmin - 2.0 * h_);
   if ((px_ && grid_.nx() < 3) || (py_ && grid_.ny() < 3))
-    throw Error(fmt::format("a periodic box must be at least 3 largest diameters wide ({:g} x {:g}, diameter {:g})",
-                            width_, height_, dmax));
+    throw Error(fmt::format("a periodic box must be at least 3 largest diameters wide (+{:g}) ({:g} x {:g}, diameter {:g})",
+                            2.0 * h_, width_, height_, dmax));
   shift_x_[0] = -width_, shift_x_[1] = 0.0, shift_x_[2] = width_;
   shift_y_[0] = -height_, shift_y_[1] = 0.0, shift_y_[2] = height_;
+  for (int sx = -1; sx <= 1; ++sx)
+    for (int sy = -1; sy <= 1; ++sy) {
+      image_x_[NeighbourLists::code(sx, sy)] = sx * width_;
+      image_y_[NeighbourLists::code(sx, sy)] = sy * height_;
+    }
   neighbours_.resize(grid_.cells());
   for (int c = 0; c < grid_.cells(); ++c) {
     CellNeighbours& nb = neighbours_[c];
@@ -308,7 +343,6 @@ SimulationImpl::SimulationImpl(const SceneDesc& scene)
   if (hopper_) {
     corner_[0] = {open_lo_, 0.0};
     corner_[1] = {open_hi_, 0.0};
-    for (int c = 0; c < 2; ++c) corner_col_[c] = grid_.ix(grid_.cell_of(corner_[c].x, 0.0));
   }
 
   disks_.resize(n);
@@ -321,9 +355,12 @@ SimulationImpl::SimulationImpl(const SceneDesc& scene)
     d.r = radius_[i];
     d.m = disk_mass(s, 2.0 * d.r);
     d.counter = 0;
-    d.cell = grid_.cell_of(d.x, d.y);
-    grid_.insert(static_cast<std::uint32_t>(i), d.cell);
+    d.cell = -1;
   }
+  boxes_.assign(n, NeighbourBox{0, 0, 0});
+  lists_ = NeighbourLists(n);
+  for (std::uint32_t i = 0; i < n; ++i) place_box(i);
+  for (std::uint32_t i = 0; i < n; ++i) link(i, true);
   events_.assign(n, Event{});
   tick_key_ = static_cast<std::uint32_t>(n);
   queue_.reset(static_cast<std::uint32_t>(n) + 1);
@@ -353,75 +390,67 @@ void SimulationImpl::predict(std::uint32_t i, std::uint32_t exclude) {
       ev.aux = aux;
     }
   };
-  const int ix = grid_.ix(d.cell), iy = grid_.iy(d.cell);
+  const NeighbourBox& box = boxes_[i];
 
-  // Cell crossings (quadratic in time under gravity).
-  const double xl = grid_.x_lo(ix), xh = grid_.x_hi(ix), yl = grid_.y_lo(iy), yh = grid_.y_hi(iy);
-  if (xl > -kNever) consider(first_downward_crossing(p.x - xl, v.x, gx_), Kind::Cell, kXLo);
-  if (xh < kNever) consider(first_downward_crossing(xh - p.x, -v.x, -gx_), Kind::Cell, kXHi);
-  if (yl > -kNever) consider(first_downward_crossing(p.y - yl, v.y, gy_), Kind::Cell, kYLo);
-  if (yh < kNever) consider(first_downward_crossing(yh - p.y, -v.y, -gy_), Kind::Cell, kYHi);
+  // Leaving the neighbour box (quadratic in time under gravity).
+  consider(first_downward_crossing(p.x - (box.cx - h_), v.x, gx_), Kind::BoxExit, kXLo);
+  consider(first_downward_crossing((box.cx + h_) - p.x, -v.x, -gx_), Kind::BoxExit, kXHi);
+  consider(first_downward_crossing(p.y - (box.cy - h_), v.y, gy_), Kind::BoxExit, kYLo);
+  consider(first_downward_crossing((box.cy + h_) - p.y, -v.y, -gy_), Kind::BoxExit, kYHi);
 
-  // Walls: a contact happens in the edge cell (cells are wider than a diameter).
-  if (!px_) {
-    if (ix == 0) consider(first_downward_crossing(p.x - d.r, v.x, gx_), Kind::Wall, kLeft);
-    if (ix == grid_.nx() - 1) consider(first_downward_crossing(width_ - d.r - p.x, -v.x, -gx_), Kind::Wall, kRight);
-  }
-  if (!py_) {
-    if (iy == 0) {
-      const double t_floor = first_downward_crossing(p.y - d.r, v.y, gy_);
-      if (!hopper_) {
+  // Walls, floor, outlet and lid: only those a disk inside its box can reach.
+  if (box.near & kNearLeft) consider(first_downward_crossing(p.x - d.r, v.x, gx_), Kind::Wall, kLeft);
+  if (box.near & kNearRight) consider(first_downward_crossing(width_ - d.r - p.x, -v.x, -gx_), Kind::Wall, kRight);
+  if (box.near & kNearFloor) {
+    const double t_floor = first_downward_crossing(p.y - d.r, v.y, gy_);
+    if (!hopper_) {
+      consider(t_floor, Kind::Wall, kFloor);
+    } else {
+      if (t_floor < best && !in_opening(p.x + (v.x + 0.5 * gx_ * t_floor) * t_floor))
         consider(t_floor, Kind::Wall, kFloor);
-      } else {
-        if (t_floor < best && !in_opening(p.x + (v.x + 0.5 * gx_ * t_floor) * t_floor))
-          consider(t_floor, Kind::Wall, kFloor);
-        const double t_out = first_downward_crossing(p.y, v.y, gy_);
-        if (t_out < best && in_opening(p.x + (v.x + 0.5 * gx_ * t_out) * t_out)) consider(t_out, Kind::Outlet, 0);
-      }
+      const double t_out = first_downward_crossing(p.y, v.y, gy_);
+      if (t_out < best && in_opening(p.x + (v.x + 0.5 * gx_ * t_out) * t_out)) consider(t_out, Kind::Outlet, 0);
     }
-    if (lid_ && iy == grid_.ny() - 1) consider(first_downward_crossing(height_ - d.r - p.y, -v.y, -gy_), Kind::Wall, kLid);
   }
+  if (box.near & kNearLid) consider(first_downward_crossing(height_ - d.r - p.y, -v.y, -gy_), Kind::Wall, kLid);
 
-  // Disk–disk: the 3 x 3 cell neighbourhood (precomputed, with periodic image
-  // shifts). Equal accelerations cancel: relative motion is a straight line,
-  // computed from the reference-time trajectories without any gravity term.
+  // Disk–disk: the neighbour list, each entry with its periodic image.
+  // Equal accelerations cancel: relative motion is a straight line, computed
+  // from the reference-time trajectories without any gravity term.
   // Locals so the compiler need not reload members after every store.
   const double s = s_, dr_i = d.r, dvx_i = d.vx, dvy_i = d.vy;
   const double rx = d.x + d.vx * s, ry = d.y + d.vy * s;
   const Disk* disks = disks_.data();
-  const CellNeighbours& nb = neighbours_[d.cell];
-  for (int q = 0; q < nb.n; ++q) {
-    const int c = nb.cell[q];
-    const double shift_x = shift_x_[nb.sx[q] + 1] - rx, shift_y = shift_y_[nb.sy[q] + 1] - ry;
-    const std::uint32_t* members = grid_.begin(c);
-    const std::uint32_t count = grid_.count(c);
-    for (std::uint32_t k = 0; k < count; ++k) {
-      const std::uint32_t j = members[k];  // j == i gives dr = dv = 0, b = 0: skipped below
-      const Disk& o = disks[j];
-      const double dvx = o.vx - dvx_i, dvy = o.vy - dvy_i;
-      const double drx = o.x + o.vx * s + shift_x;
-      const double dry = o.y + o.vy * s + shift_y;
-      const double b = drx * dvx + dry * dvy;
-      const double sigma = dr_i + o.r;
-      const double c2 = drx * drx + dry * dry - sigma * sigma;
-      // Skip receding pairs and (the contact time being at least c2 / (-2 b))
-      // pairs that cannot beat the best event so far. One combined test: it
-      // is "skip" for most candidates, so the branch predicts well.
-      if ((b >= 0.0) | (c2 > best * (-2.0 * b)) | (j == exclude)) continue;
-      const double t = disk_disk_time({drx, dry}, {dvx, dvy}, sigma);
-      if (t < best) {
-        best = t;
-        ev.kind = Kind::Disk;
-        ev.partner = j;
-        ev.partner_counter = o.counter;
-      }
+  const std::uint32_t* list = lists_.begin(i);
+  const std::uint32_t count = lists_.count(i);
+  for (std::uint32_t k = 0; k < count; ++k) {
+    const std::uint32_t e = list[k];
+    const std::uint32_t j = NeighbourLists::id(e);
+    const std::uint32_t img = NeighbourLists::image(e);
+    const Disk& o = disks[j];
+    const double dvx = o.vx - dvx_i, dvy = o.vy - dvy_i;
+    const double drx = o.x + o.vx * s + (image_x_[img] - rx);
+    const double dry = o.y + o.vy * s + (image_y_[img] - ry);
+    const double b = drx * dvx + dry * dvy;
+    const double sigma = dr_i + o.r;
+    const double c2 = drx * drx + dry * dry - sigma * sigma;
+    // Skip receding pairs and (the contact time being at least c2 / (-2 b))
+    // pairs that cannot beat the best event so far. One combined test: it
+    // is "skip" for most candidates, so the branch predicts well.
+    if ((b >= 0.0) | (c2 > best * (-2.0 * b)) | (j == exclude)) continue;
+    const double t = disk_disk_time({drx, dry}, {dvx, dvy}, sigma);
+    if (t < best) {
+      best = t;
+      ev.kind = Kind::Disk;
+      ev.partner = j;
+      ev.partner_counter = o.counter;
     }
   }
 
   // Opening corners: quartic, only on the window up to the earliest event so far.
-  if (hopper_ && iy == 0) {
+  if (box.near & (kNearCorner0 | kNearCorner1)) {
     for (int c = 0; c < 2; ++c) {
-      if (std::abs(ix - corner_col_[c]) > 1 && !(px_ && std::abs(ix - corner_col_[c]) == grid_.nx() - 1)) continue;
+      if (!(box.near & (c == 0 ? kNearCorner0 : kNearCorner1))) continue;
       const Vec2 rel = min_image(p - corner_[c]);
       const double window = std::min(best, 1e6);
       consider(corner_time(rel, v, {gx_, gy_}, d.r, window), Kind::Corner, static_cast<std::uint8_t>(c));
@@ -430,6 +459,76 @@ void SimulationImpl::predict(std::uint32_t i, std::uint32_t exclude) {
 
   events_[i] = ev;
   queue_.update(i, best < kNever ? now_ + best : kNever);
+}
+
+void SimulationImpl::place_box(std::uint32_t i) {
+  Disk& d = disks_[i];
+  Vec2 p = pos(d);
+  // Keep the stored trajectory in the period of its box centre, so image
+  // codes (fixed when the lists are built) stay right until the next rebuild.
+  if (px_ && (p.x < 0 || p.x >= width_)) {
+    const double shift = p.x < 0 ? width_ : -width_;
+    d.x += shift;
+    p.x = wrap_x(p.x + shift);
+  }
+  if (py_ && (p.y < 0 || p.y >= height_)) {
+    const double shift = p.y < 0 ? height_ : -height_;
+    d.y += shift;
+    p.y = wrap_y(p.y + shift);
+  }
+  NeighbourBox& box = boxes_[i];
+  box.cx = p.x;
+  box.cy = p.y;
+  const double reach = d.r + reach_margin_;
+  std::uint8_t near = 0;
+  if (!px_) {
+    if (p.x - h_ <= reach) near |= kNearLeft;
+    if (p.x + h_ >= width_ - reach) near |= kNearRight;
+  }
+  if (!py_) {
+    if (p.y - h_ <= reach) near |= kNearFloor;
+    if (lid_ && p.y + h_ >= height_ - reach) near |= kNearLid;
+  }
+  if (hopper_)
+    for (int c = 0; c < 2; ++c) {
+      const Vec2 rel = min_image(p - corner_[c]);
+      const double gx = std::max(std::abs(rel.x) - h_, 0.0), gy = std::max(std::abs(rel.y) - h_, 0.0);
+      if (gx * gx + gy * gy <= reach * reach) near |= c == 0 ? kNearCorner0 : kNearCorner1;
+    }
+  box.near = near;
+  const int cell = grid_.cell_of(p.x, p.y);
+  if (cell != d.cell) {
+    if (d.cell >= 0) grid_.remove(i, d.cell);
+    grid_.insert(i, cell);
+    d.cell = cell;
+  }
+}
+
+void SimulationImpl::link(std::uint32_t i, bool only_higher_ids) {
+  const NeighbourBox& bi = boxes_[i];
+  const double ri = disks_[i].r;
+  const CellNeighbours& nb = neighbours_[disks_[i].cell];
+  for (int q = 0; q < nb.n; ++q) {
+    const int c = nb.cell[q];
+    const double ox = shift_x_[nb.sx[q] + 1] - bi.cx, oy = shift_y_[nb.sy[q] + 1] - bi.cy;
+    const std::uint32_t* members = grid_.begin(c);
+    for (std::uint32_t k = 0; k < grid_.count(c); ++k) {
+      const std::uint32_t j = members[k];
+      if (j == i || (only_higher_ids && j < i)) continue;
+      const NeighbourBox& bj = boxes_[j];
+      // Closest approach of the two boxes (each disk may be anywhere in its own).
+      const double gx = std::max(std::abs(bj.cx + ox) - 2.0 * h_, 0.0);
+      const double gy = std::max(std::abs(bj.cy + oy) - 2.0 * h_, 0.0);
+      const double reach = ri + disks_[j].r + reach_margin_;
+      if (gx * gx + gy * gy <= reach * reach) lists_.add_pair(i, j, NeighbourLists::code(nb.sx[q], nb.sy[q]));
+    }
+  }
+}
+
+void SimulationImpl::rebuild(std::uint32_t i) {
+  lists_.unlink(i);
+  place_box(i);
+  link(i, false);
 }
 
 void SimulationImpl::do_disk_disk(std::uint32_t i, std::uint32_t j) {
@@ -490,39 +589,9 @@ void SimulationImpl::do_disk_disk(std::uint32_t i, std::uint32_t j) {
   predict(j);
 }
 
-void SimulationImpl::do_cell(std::uint32_t i, std::uint8_t dir) {
-  Disk& d = disks_[i];
+void SimulationImpl::do_box_exit(std::uint32_t i) {
   ++crossings_;
-  int ix = grid_.ix(d.cell), iy = grid_.iy(d.cell);
-  grid_.remove(i, d.cell);
-  switch (dir) {  // crossing a periodic boundary shifts the stored trajectory by one period
-    case kXLo:
-      if (--ix < 0) {
-        ix += grid_.nx();
-        d.x += width_;
-      }
-      break;
-    case kXHi:
-      if (++ix >= grid_.nx()) {
-        ix -= grid_.nx();
-        d.x -= width_;
-      }
-      break;
-    case kYLo:
-      if (--iy < 0) {
-        iy += grid_.ny();
-        d.y += height_;
-      }
-      break;
-    default:
-      if (++iy >= grid_.ny()) {
-        iy -= grid_.ny();
-        d.y -= height_;
-      }
-      break;
-  }
-  d.cell = iy * grid_.nx() + ix;
-  grid_.insert(i, d.cell);
+  rebuild(i);
   // The trajectory is unchanged: partners' events with i stay valid (no counter bump).
   predict(i);
 }
@@ -559,8 +628,9 @@ void SimulationImpl::do_corner(std::uint32_t i, std::uint8_t c) {
   const Vec2 rel = min_image(pos(d) - corner_[c]);
   const double dist = norm(rel);
   const Vec2 n = dist > 0 ? (1.0 / dist) * rel : Vec2{0, 1};
-  // Snap to exact contact (removes round-off overlap) and bounce off the point.
-  const Vec2 p{wrap_x(corner_[c].x + d.r * n.x), corner_[c].y + d.r * n.y};
+  // Snap to exact contact (removes round-off overlap) and bounce off the point;
+  // moved from where it is, not wrapped: the trajectory keeps its period.
+  const Vec2 p = pos(d) + (d.r * n - rel);
   Vec2 v = vel(d);
   collide_wall(v, n, wall_law_);
   set_motion(d, p, v);
@@ -582,6 +652,7 @@ void SimulationImpl::do_outlet(std::uint32_t i) {
     return;
   }
   ++exits_;
+  lists_.unlink(i);
   grid_.remove(i, d.cell);
   d.cell = -1;
   d.x = p.x;  // parked: plain position and exit velocity
@@ -607,8 +678,7 @@ void SimulationImpl::try_reinsert(std::uint32_t i) {
     if (!free) continue;
     const Vec2 v = scene_.reinsert_zero_velocity ? Vec2{0, 0} : Vec2{d.vx, d.vy};
     set_motion(d, {x, y}, v);
-    d.cell = c;
-    grid_.insert(i, c);
+    rebuild(i);
     ++d.counter;
     ++reinsertions_;
     predict(i);
@@ -661,7 +731,7 @@ void SimulationImpl::start_window() {
       ke += 0.5 * d.m * norm2(v);
       pe -= d.m * (gx_ * p.x + gy_ * p.y);
     }
-    frame_.position[i] = p;
+    frame_.position[i] = {wrap_x(p.x), wrap_y(p.y)};  // a periodic trajectory may run up to h past the edge
     frame_.velocity[i] = v;
   }
   for (int iy = 0; iy < g.ny; ++iy)
@@ -754,7 +824,7 @@ RunStats SimulationImpl::run(double t_end, const Simulation::FrameSink& sink, co
         }
         do_disk_disk(key, ev.partner);
         break;
-      case Kind::Cell: do_cell(key, ev.aux); break;
+      case Kind::BoxExit: do_box_exit(key); break;
       case Kind::Wall: do_wall(key, ev.aux); break;
       case Kind::Corner: do_corner(key, ev.aux); break;
       case Kind::Outlet: do_outlet(key); break;
@@ -877,15 +947,15 @@ void SimulationImpl::set_state(const std::vector<Vec2>& position, const std::vec
   rebase();  // s_ = 0: stored values are plain positions and velocities
   for (std::uint32_t i = 0; i < disks_.size(); ++i) {
     Disk& d = disks_[i];
-    if (d.cell >= 0) grid_.remove(i, d.cell);
     d.x = wrap_x(position[i].x);
     d.y = wrap_y(position[i].y);
     d.vx = velocity[i].x;
     d.vy = velocity[i].y;
-    ++d.counter;
-    d.cell = grid_.cell_of(d.x, d.y);
-    grid_.insert(i, d.cell);
+    ++d.counter;  // a disk waiting for re-insertion is placed too (place_box files it)
   }
+  lists_.clear();
+  for (std::uint32_t i = 0; i < disks_.size(); ++i) place_box(i);
+  for (std::uint32_t i = 0; i < disks_.size(); ++i) link(i, true);
   for (std::uint32_t i = 0; i < disks_.size(); ++i) predict(i);
   if (now_ == window_start_) start_window();  // the snapshot of this window shows the new state
 }
@@ -914,7 +984,8 @@ void SimulationImpl::fill_counters(Diagnostics& dg) const {
 
 std::size_t SimulationImpl::bytes() const {
   return disks_.capacity() * sizeof(Disk) + events_.capacity() * sizeof(Event) +
-         neighbours_.capacity() * sizeof(CellNeighbours) +
+         neighbours_.capacity() * sizeof(CellNeighbours) + boxes_.capacity() * sizeof(NeighbourBox) +
+         lists_.bytes() +
          queue_.size() * (sizeof(double) + 2 * sizeof(std::uint32_t)) + grid_.bytes() +
          radius_.capacity() * sizeof(double) + species_.capacity() * sizeof(int) +
          frame_.position.capacity() * 2 * sizeof(Vec2) + frame_.collisions.capacity() * sizeof(std::uint32_t) +

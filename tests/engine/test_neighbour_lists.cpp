@@ -1,0 +1,73 @@
+// NeighbourLists against a plain set-of-pairs model under random links and
+// unlinks (with growth past the initial capacity), and the engine's use of
+// them: periodic frames stay inside the box although trajectories may run
+// up to a box half-width past the edge between rebuilds.
+#include <gtest/gtest.h>
+
+#include <map>
+#include <random>
+#include <set>
+#include <utility>
+
+#include "engine/neighbour_lists.h"
+#include "engine/simulation.h"
+#include "engine/standard_scenes.h"
+
+using namespace hopperflow;
+using namespace hopperflow::engine;
+
+TEST(NeighbourLists, SymmetricWithOppositeImagesUnderRandomLinksAndUnlinks) {
+  const std::uint32_t n = 40;
+  NeighbourLists nl(n, 2);  // tiny capacity: forces several growths
+  std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> model;  // (i, j) -> image code of j seen from i
+  std::mt19937 rng(5);
+  for (int step = 0; step < 20000; ++step) {
+    const std::uint32_t i = rng() % n;
+    if (rng() % 3 == 0) {
+      nl.unlink(i);
+      for (auto it = model.begin(); it != model.end();)
+        it = (it->first.first == i || it->first.second == i) ? model.erase(it) : std::next(it);
+    } else {
+      const std::uint32_t j = rng() % n;
+      if (j == i || model.count({i, j})) continue;
+      const int sx = static_cast<int>(rng() % 3) - 1, sy = static_cast<int>(rng() % 3) - 1;
+      nl.add_pair(i, j, NeighbourLists::code(sx, sy));
+      model[{i, j}] = NeighbourLists::code(sx, sy);
+      model[{j, i}] = NeighbourLists::code(-sx, -sy);
+    }
+  }
+  std::size_t entries = 0;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    std::set<std::uint32_t> seen;
+    for (std::uint32_t k = 0; k < nl.count(i); ++k) {
+      const std::uint32_t e = nl.begin(i)[k];
+      const std::uint32_t j = NeighbourLists::id(e);
+      ASSERT_TRUE(seen.insert(j).second) << "disk " << j << " twice in the list of " << i;
+      ASSERT_TRUE(model.count({i, j})) << j << " listed for " << i << " but never linked (or unlinked)";
+      EXPECT_EQ(NeighbourLists::image(e), (model[{i, j}]));
+      ++entries;
+    }
+  }
+  EXPECT_EQ(entries, model.size());
+  EXPECT_GT(entries, 2u * n);  // the lists really grew past the initial capacity
+}
+
+TEST(NeighbourLists, PeriodicFramesStayInsideTheBox) {
+  // Fast disks in a periodic gas leave their boxes and cross the edges often.
+  SceneDesc s = elastic_gas(400, 0.3, 2.0);
+  s.tau = 0.01;
+  Simulation sim(s);
+  int frames = 0;
+  sim.run([&](const Frame& f) {
+    ++frames;
+    for (const Vec2& p : f.position) {
+      ASSERT_GE(p.x, 0.0);
+      ASSERT_LT(p.x, s.width);
+      ASSERT_GE(p.y, 0.0);
+      ASSERT_LT(p.y, s.height);
+    }
+  });
+  EXPECT_EQ(frames, 200);
+  EXPECT_LT(sim.max_overlap(), 1e-9);
+  EXPECT_GT(sim.work().crossings, 1000u);  // many box exits happened on the way
+}
