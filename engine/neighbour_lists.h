@@ -7,6 +7,9 @@
 // is in j's, so whichever of the two predicts last sees the pair.
 // An entry packs the partner id (low 28 bits) and which periodic image of the
 // partner is the near one (high 4 bits, `code(sx, sy)`, sx, sy in -1, 0, +1).
+// Each disk's list is one 64-byte-aligned block: word 0 is the count, then up
+// to 15 entries (the block doubles if a list ever needs more), so reading a
+// list costs one cache line even when N disks do not fit in the cache.
 //
 //   NeighbourLists nl(3);
 //   nl.add_pair(0, 2, NeighbourLists::code(1, 0));   // 2 is one period to the right of 0
@@ -15,6 +18,8 @@
 #include <algorithm>
 #include <cstdint>
 #include <vector>
+
+#include "engine/aligned_allocator.h"
 
 namespace hopperflow::engine {
 
@@ -29,11 +34,12 @@ class NeighbourLists {
   static constexpr std::uint32_t image(std::uint32_t entry) { return entry >> kIdBits; }
 
   NeighbourLists() = default;
-  explicit NeighbourLists(std::size_t disks, std::uint32_t capacity = 16)
-      : capacity_(capacity), count_(disks, 0), entries_(disks * capacity, 0) {}
+  // `block` words per disk (count + block - 1 entries); a power of two >= 2.
+  explicit NeighbourLists(std::size_t disks, std::uint32_t block = 16)
+      : block_(block), disks_(disks), words_(disks * block, 0) {}
 
-  std::uint32_t count(std::uint32_t i) const { return count_[i]; }
-  const std::uint32_t* begin(std::uint32_t i) const { return &entries_[static_cast<std::size_t>(i) * capacity_]; }
+  std::uint32_t count(std::uint32_t i) const { return words_[base(i)]; }
+  const std::uint32_t* begin(std::uint32_t i) const { return &words_[base(i) + 1]; }
 
   // j joins i's list as image `c` of j seen from i; i joins j's list as the opposite image.
   void add_pair(std::uint32_t i, std::uint32_t j, std::uint32_t c) {
@@ -43,44 +49,48 @@ class NeighbourLists {
 
   // Removes i from every partner's list and empties i's own.
   void unlink(std::uint32_t i) {
-    const std::size_t base_i = static_cast<std::size_t>(i) * capacity_;
-    for (std::uint32_t k = 0; k < count_[i]; ++k) {
-      const std::uint32_t j = id(entries_[base_i + k]);
-      std::uint32_t* list = &entries_[static_cast<std::size_t>(j) * capacity_];
-      std::uint32_t& n = count_[j];
-      for (std::uint32_t m = 0; m < n; ++m)
-        if (id(list[m]) == i) {
-          list[m] = list[--n];
+    const std::size_t bi = base(i);
+    for (std::uint32_t k = 1; k <= words_[bi]; ++k) {
+      const std::uint32_t j = id(words_[bi + k]);
+      const std::size_t bj = base(j);
+      std::uint32_t& n = words_[bj];
+      for (std::uint32_t m = 1; m <= n; ++m)
+        if (id(words_[bj + m]) == i) {
+          words_[bj + m] = words_[bj + n];
+          --n;
           break;
         }
     }
-    count_[i] = 0;
+    words_[bi] = 0;
   }
 
-  void clear() { std::fill(count_.begin(), count_.end(), 0u); }
-
-  std::size_t bytes() const {
-    return count_.capacity() * sizeof(std::uint32_t) + entries_.capacity() * sizeof(std::uint32_t);
+  void clear() {
+    for (std::size_t i = 0; i < disks_; ++i) words_[base(i)] = 0;
   }
+
+  std::size_t bytes() const { return words_.capacity() * sizeof(std::uint32_t); }
 
  private:
+  std::size_t base(std::uint32_t i) const { return static_cast<std::size_t>(i) * block_; }
   void append(std::uint32_t i, std::uint32_t entry) {
-    if (count_[i] == capacity_) grow();
-    entries_[static_cast<std::size_t>(i) * capacity_ + count_[i]++] = entry;
+    if (words_[base(i)] == block_ - 1) grow();
+    std::uint32_t& n = words_[base(i)];
+    words_[base(i) + ++n] = entry;
   }
-  // Rare (the capacity starts above the packing bound for a thin box): double it.
+  // Rare (the block starts above the packing bound for a thin box): double it.
   void grow() {
-    const std::uint32_t old = capacity_;
-    capacity_ *= 2;
-    std::vector<std::uint32_t> e(count_.size() * capacity_, 0);
-    for (std::size_t i = 0; i < count_.size(); ++i)
-      for (std::uint32_t k = 0; k < count_[i]; ++k) e[i * capacity_ + k] = entries_[i * old + k];
-    entries_.swap(e);
+    const std::uint32_t old = block_;
+    block_ *= 2;
+    Words w(disks_ * block_, 0);
+    for (std::size_t i = 0; i < disks_; ++i)
+      for (std::uint32_t k = 0; k <= words_[i * old]; ++k) w[i * block_ + k] = words_[i * old + k];
+    words_.swap(w);
   }
 
-  std::uint32_t capacity_ = 16;
-  std::vector<std::uint32_t> count_;
-  std::vector<std::uint32_t> entries_;
+  using Words = std::vector<std::uint32_t, AlignedAllocator<std::uint32_t>>;
+  std::uint32_t block_ = 16;
+  std::size_t disks_ = 0;
+  Words words_;
 };
 
 }  // namespace hopperflow::engine

@@ -18,7 +18,7 @@ using namespace hopperflow::engine;
 
 TEST(NeighbourLists, SymmetricWithOppositeImagesUnderRandomLinksAndUnlinks) {
   const std::uint32_t n = 40;
-  NeighbourLists nl(n, 2);  // tiny capacity: forces several growths
+  NeighbourLists nl(n, 2);  // tiny blocks (one entry each): forces several growths
   std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> model;  // (i, j) -> image code of j seen from i
   std::mt19937 rng(5);
   for (int step = 0; step < 20000; ++step) {
