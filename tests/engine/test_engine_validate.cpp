@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include "engine/simulation.h"
@@ -37,6 +38,7 @@ TEST(Validate, CollisionRateMatchesEnskogAtLowDensity) {
     const double area = s.width * s.height;
     const double expected = 0.5 * s.n * enskog_frequency(s.n / area, 1.0, phi, temperature, 1.0);
     const double measured = static_cast<double>(d1.collisions - d0.collisions) / elapsed;
+    std::printf("phi = %.2f: collision rate / Enskog-Henderson = %.4f\n", phi, measured / expected);
     EXPECT_NEAR(measured / expected, 1.0, 0.015) << "phi " << phi << " measured " << measured << " Enskog " << expected;
   }
 }
