@@ -108,10 +108,12 @@ void print_text(const nlohmann::json& j) {
   fmt::print("{}: {} run of scene '{}'{}\n", j["file"].get<std::string>(), complete ? "complete" : "INCOMPLETE",
              s["name"].get<std::string>(),
              complete ? "" : fmt::format(" (stopped: {})", reason.empty() ? "no reason recorded" : reason));
-  fmt::print("  scene      {} disks, box {:g} x {:g}, {} base, opening {:g}, mu = {:g}, mu_wall = {:g}, p = {:g}, "
+  const std::string base = s["hopper.base"].get<std::string>();
+  fmt::print("  scene      {} disks, box {:g} x {:g}, {} base{}, mu = {:g}, mu_wall = {:g}, p = {:g}, "
              "seed {}\n",
-             j["particles"].get<std::int64_t>(), num("box.width"), num("box.height"),
-             s["hopper.base"].get<std::string>(), num("hopper.opening"), num("collisions.restitution"),
+             j["particles"].get<std::int64_t>(), num("box.width"), num("box.height"), base,
+             base == "hopper" ? fmt::format(", opening {:g}", num("hopper.opening")) : std::string(),
+             num("collisions.restitution"),
              num("collisions.wall_tangential"), num("hopper.reflect_probability"), s["run.seed"].get<std::int64_t>());
   fmt::print("  frames     {} (tau = {:g}; {} with positions), simulated time {:g} of {:g}\n",
              j["frames"].get<std::int64_t>(), num("run.tau"), j["trajectory_frames"].get<std::size_t>(),

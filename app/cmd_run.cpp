@@ -171,10 +171,12 @@ void run_command(const RunOptions& opt) {
   auto bytes = std::filesystem::file_size(out, ec);
   double rate = stats.wall_seconds > 0 ? static_cast<double>(stats.events) / stats.wall_seconds : 0;
   fmt::print(
-      "hopper run: scene '{}' ({} disks, W = {:g}, H = {:g}, opening {:g}, seed {}): simulated {:g} time units in "
+      "hopper run: scene '{}' ({} disks, W = {:g}, H = {:g}, {}, seed {}): simulated {:g} time units in "
       "{} frames with {} collisions and {} events in {:.1f} s ({:.2f} M events/s); {} exits, {} reflections, "
       "{} re-insertions; wrote {} ({:.1f} MB).\n",
-      scene.name, scene.n, scene.width, scene.height, scene.opening, scene.seed, stats.sim_time, stats.frames,
+      scene.name, scene.n, scene.width, scene.height,
+      scene.base == BaseKind::Hopper && !scene.periodic_y ? fmt::format("opening {:g}", scene.opening) : "closed base",
+      scene.seed, stats.sim_time, stats.frames,
       stats.collisions, stats.events, stats.wall_seconds, rate / 1e6, last.exits, last.reflections, last.reinsertions,
       out.string(), static_cast<double>(bytes) / 1e6);
 }
