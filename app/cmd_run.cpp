@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <csignal>
 #include <filesystem>
+#include <optional>
 
 #include "app/commands.h"
 #include "core/error.h"
@@ -131,7 +132,15 @@ struct RunOptions {
 void run_command(const RunOptions& opt) {
   SceneDesc scene = scene::parse_scene_file(opt.scene_path, opt.sets);
   std::filesystem::path out(opt.output);
-  engine::Simulation sim(scene);
+  // The engine's own checks (disks that do not fit, a periodic box too narrow
+  // for its cell grid) are scene errors too: say which file they come from.
+  std::optional<engine::Simulation> built;
+  try {
+    built.emplace(scene);
+  } catch (const Error& e) {
+    throw Error(fmt::format("{}: {}", opt.scene_path, e.what()));
+  }
+  engine::Simulation& sim = *built;
   io::RunWriter writer(out, scene, sim.radius(), sim.species());  // fails here, before simulating, if unwritable
 
   Diagnostics last;

@@ -8,9 +8,9 @@
 //      disk is re-predicted and nothing else happens (lazy invalidation);
 //   3. otherwise the positions of the disks involved are evaluated at the
 //      event time, the collision rule applied, counters bumped, and only those disks
-//      re-predicted (one scheduled event per disk: its earliest);
-//      Only disks in a disk's neighbour list (engine/neighbour_lists.h) are
-//      candidates; leaving its neighbour box rebuilds that list;
+//      re-predicted (one scheduled event per disk: its earliest). The only
+//      disk–disk candidates are a disk's neighbour list
+//      (engine/neighbour_lists.h); leaving its neighbour box rebuilds that list;
 //   4. a frame tick closes the window [t, t + tau]: the Frame is filled and
 //      handed to the sink, and the snapshot for the next window is taken.
 // Time: trajectories are stored relative to a reference time t_ref that is
@@ -305,9 +305,15 @@ SimulationImpl::SimulationImpl(const SceneDesc& scene)
   reach_margin_ = 1e-9 * dmax;
   // Box centres are at least dmin - 2h apart (each disk is within h of its own).
   grid_ = CellGrid(width_, height_, dmax + 2.0 * h_ + 2.0 * reach_margin_, px_, py_, n, dmin - 2.0 * h_);
-  if ((px_ && grid_.nx() < 3) || (py_ && grid_.ny() < 3))
-    throw Error(fmt::format("a periodic box must be at least 3 largest diameters wide (+{:g}) ({:g} x {:g}, diameter {:g})",
-                            2.0 * h_, width_, height_, dmax));
+  // Three cells along a periodic direction keep the 3 x 3 neighbourhood free
+  // of duplicate images.
+  const double min_periodic = 3.0 * (dmax + 2.0 * h_ + 2.0 * reach_margin_);
+  if (px_ && grid_.nx() < 3)
+    throw Error(fmt::format("box.width = {:g}: a periodic box must be at least 3 x (largest diameter + {:g}) = {:g} wide",
+                            width_, 2.0 * h_, min_periodic));
+  if (py_ && grid_.ny() < 3)
+    throw Error(fmt::format("box.height = {:g}: a periodic box must be at least 3 x (largest diameter + {:g}) = {:g} high",
+                            height_, 2.0 * h_, min_periodic));
   shift_x_[0] = -width_, shift_x_[1] = 0.0, shift_x_[2] = width_;
   shift_y_[0] = -height_, shift_y_[1] = 0.0, shift_y_[2] = height_;
   for (int sx = -1; sx <= 1; ++sx)

@@ -186,6 +186,17 @@ TEST_F(Cli, SceneAndFileErrorsAreClear) {
       << r.output;
   EXPECT_FALSE(fs::exists(dir_ / "x.h5.part"));
 
+  // A geometry only the engine can rule out still names the file and the key.
+  fs::path narrow = write_scene("narrow.toml",
+                                "version = 1\n[box]\nwidth = 3.5\nheight = 10.0\nperiodic_x = true\n"
+                                "[hopper]\nbase = \"closed\"\n[particles]\nn = 4\n[fields]\nbox = 0.5\n"
+                                "[analysis]\nregion_y = [1.0, 9.0]\nwall_margin = 0.0\n");
+  r = sh(fmt::format("run {} -o {}", narrow.string(), (dir_ / "n.h5").string()));
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find(narrow.string() + ": box.width = 3.5: a periodic box must be at least"), std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / "n.h5.part"));
+
   fs::path text = write_scene("notes.h5", "hello");
   r = sh(fmt::format("info {}", text.string()));
   EXPECT_EQ(r.status, 1);
