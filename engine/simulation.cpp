@@ -472,16 +472,17 @@ void SimulationImpl::place_box(std::uint32_t i) {
   Vec2 p = pos(d);
   // Keep the stored trajectory in the period of its box centre, so image
   // codes (fixed when the lists are built) stay right until the next rebuild.
-  if (px_ && (p.x < 0 || p.x >= width_)) {
-    const double shift = p.x < 0 ? width_ : -width_;
-    d.x += shift;
-    p.x = wrap_x(p.x + shift);
-  }
-  if (py_ && (p.y < 0 || p.y >= height_)) {
-    const double shift = p.y < 0 ? height_ : -height_;
-    d.y += shift;
-    p.y = wrap_y(p.y + shift);
-  }
+  // The centre is the shifted position itself, never wrapped again: -1e-17 + L
+  // rounds to L, and wrapping that to 0 would put the centre a period away
+  // from the disk; the largest double below L is within an ulp of it instead.
+  auto into_period = [](double& stored, double& now, double length) {
+    if (now >= 0 && now < length) return;
+    const double shift = now < 0 ? length : -length;
+    stored += shift;
+    now = std::min(now + shift, std::nextafter(length, 0.0));
+  };
+  if (px_) into_period(d.x, p.x, width_);
+  if (py_) into_period(d.y, p.y, height_);
   NeighbourBox& box = boxes_[i];
   box.cx = p.x;
   box.cy = p.y;
