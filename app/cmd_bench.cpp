@@ -39,7 +39,7 @@ struct BenchResult {
   std::vector<double> rates;       // collisions per CPU second of this thread, per repeat
   std::vector<double> wall_rates;  // collisions per wall-clock second, per repeat
   std::vector<double> events_per_collision;
-  double stale_per_collision = 0, crossings_per_collision = 0, predictions_per_collision = 0;  // last repeat
+  double stale_per_collision = 0, box_exits_per_collision = 0, predictions_per_collision = 0;  // last repeat
   double median = 0, wall_median = 0;
   double engine_bytes_per_disk = 0, rss_bytes_per_disk = 0;
 };
@@ -143,7 +143,7 @@ BenchResult run_bench(const BenchScene& b, int repeats, bool verbose) {
     const engine::WorkCounters w1 = sim.work();
     const double nc = static_cast<double>(w1.collisions - w0.collisions);
     r.stale_per_collision = static_cast<double>(w1.stale - w0.stale) / nc;
-    r.crossings_per_collision = static_cast<double>(w1.crossings - w0.crossings) / nc;
+    r.box_exits_per_collision = static_cast<double>(w1.box_exits - w0.box_exits) / nc;
     r.predictions_per_collision = static_cast<double>(w1.predictions - w0.predictions) / nc;
     r.rates.push_back(static_cast<double>(st.collisions) / cpu);
     r.wall_rates.push_back(static_cast<double>(st.collisions) / st.wall_seconds);
@@ -197,7 +197,7 @@ void add_bench_command(CLI::App& app) {
         s["collisions_per_repeat"] = r.bench.collisions;
         s["events_per_collision"] = median(r.events_per_collision);
         s["stale_per_collision"] = r.stale_per_collision;
-        s["crossings_per_collision"] = r.crossings_per_collision;
+        s["box_exits_per_collision"] = r.box_exits_per_collision;
         s["predictions_per_collision"] = r.predictions_per_collision;
         s["warmup_sim_time"] = r.warmup_sim_time;
         s["warmup_seconds"] = r.warmup_seconds;
@@ -218,8 +218,8 @@ void add_bench_command(CLI::App& app) {
     }
     fmt::print("work per collision (last repeat):");
     for (const BenchResult& r : results)
-      fmt::print("  {}: {:.2f} scans, {:.2f} stale, {:.2f} crossings;", r.bench.name, r.predictions_per_collision,
-                 r.stale_per_collision, r.crossings_per_collision);
+      fmt::print("  {}: {:.2f} scans, {:.2f} stale, {:.2f} box exits;", r.bench.name, r.predictions_per_collision,
+                 r.stale_per_collision, r.box_exits_per_collision);
     fmt::print("\n");
     fmt::print("collisions/s: median over {} repeats of {} collisions each, per CPU second of the engine thread "
                "(wall-clock rate in '(wall)'; --quick: {}); bytes/disk = engine allocations (RSS growth: {})\n",

@@ -10,7 +10,6 @@
 #include <cstdint>
 #include <csignal>
 #include <filesystem>
-#include <optional>
 
 #include "app/commands.h"
 #include "core/error.h"
@@ -134,13 +133,13 @@ void run_command(const RunOptions& opt) {
   std::filesystem::path out(opt.output);
   // The engine's own checks (disks that do not fit, a periodic box too narrow
   // for its cell grid) are scene errors too: say which file they come from.
-  std::optional<engine::Simulation> built;
-  try {
-    built.emplace(scene);
-  } catch (const Error& e) {
-    throw Error(fmt::format("{}: {}", opt.scene_path, e.what()));
-  }
-  engine::Simulation& sim = *built;
+  engine::Simulation sim = [&] {
+    try {
+      return engine::Simulation(scene);
+    } catch (const Error& e) {
+      throw Error(fmt::format("{}: {}", opt.scene_path, e.what()));
+    }
+  }();
   io::RunWriter writer(out, scene, sim.radius(), sim.species());  // fails here, before simulating, if unwritable
 
   Diagnostics last;

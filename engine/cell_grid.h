@@ -6,8 +6,8 @@
 // Each cell holds disk ids in a fixed-capacity slot array (no pointer chasing);
 // the capacity is the packing bound for the cell size and grows if ever
 // exceeded (e.g. many disks above an open lid share the unbounded top row).
-// Along a wall-bounded direction the first and last cells extend to -inf/+inf,
-// so a disk never leaves the grid; along a periodic one they wrap.
+// Along a wall-bounded direction cell_of clamps, so the first and last cells
+// take every point beyond them; along a periodic one points wrap.
 //
 //   CellGrid g(20.0, 76.5, 1.2, false, false, 1000);
 //   int c = g.cell_of(3.0, 4.0);
@@ -16,7 +16,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <limits>
 #include <vector>
 
 #include "core/error.h"
@@ -45,8 +44,6 @@ class CellGrid {
 
   int nx() const { return nx_; }
   int ny() const { return ny_; }
-  double cell_width() const { return cw_; }
-  double cell_height() const { return ch_; }
   int cells() const { return nx_ * ny_; }
   int ix(int cell) const { return cell % nx_; }
   int iy(int cell) const { return cell / nx_; }
@@ -61,18 +58,6 @@ class CellGrid {
     const int i = std::clamp(static_cast<int>(std::floor(x / cw_)), 0, nx_ - 1);
     const int j = std::clamp(static_cast<int>(std::floor(y / ch_)), 0, ny_ - 1);
     return j * nx_ + i;
-  }
-
-  // Bounds of a cell; +-infinity at the outer edges of a wall-bounded direction.
-  double x_lo(int ix) const { return ix == 0 && !periodic_x_ ? -kInf : ix * cw_; }
-  double x_hi(int ix) const {
-    if (ix == nx_ - 1) return periodic_x_ ? width_ : kInf;
-    return (ix + 1) * cw_;
-  }
-  double y_lo(int iy) const { return iy == 0 && !periodic_y_ ? -kInf : iy * ch_; }
-  double y_hi(int iy) const {
-    if (iy == ny_ - 1) return periodic_y_ ? height_ : kInf;
-    return (iy + 1) * ch_;
   }
 
   std::uint32_t count(int cell) const { return count_[cell]; }
@@ -98,8 +83,6 @@ class CellGrid {
   }
 
  private:
-  static constexpr double kInf = std::numeric_limits<double>::infinity();
-
   void grow() {
     const int old = capacity_;
     capacity_ *= 2;

@@ -132,7 +132,7 @@ class SimulationImpl {
   std::string describe_storm(const std::vector<StormEvent>& log) const;
   Diagnostics diagnostics() const;
   std::size_t bytes() const;
-  WorkCounters work() const { return {collisions_, events_done_, stale_, crossings_, predictions_}; }
+  WorkCounters work() const { return {collisions_, events_done_, stale_, box_exits_, predictions_}; }
   void set_state(const std::vector<Vec2>& position, const std::vector<Vec2>& velocity);
 
   SceneDesc scene_;
@@ -208,6 +208,7 @@ class SimulationImpl {
   void rebuild(std::uint32_t i);
   void place_box(std::uint32_t i);
   void link(std::uint32_t i, bool only_higher_ids);
+  void relink_all();  // every box placed afresh, every list built from scratch
   void do_wall(std::uint32_t i, std::uint8_t wall);
   void do_corner(std::uint32_t i, std::uint8_t corner);
   void do_outlet(std::uint32_t i);
@@ -223,7 +224,7 @@ class SimulationImpl {
   bool px_, py_, lid_, hopper_, gravity_;
   double open_lo_ = 0, open_hi_ = 0;  // centre x range of the outlet
   Vec2 corner_[2];
-  double h_ = 0.1, reach_margin_ = 0;  // neighbour-box half-width; slack on every reach test
+  double h_ = 0, reach_margin_ = 0;  // neighbour-box half-width; slack on every reach test
   ContactLaw disk_law_, wall_law_, lid_law_;
   double tau_;
   std::int64_t total_frames_;
@@ -241,7 +242,7 @@ class SimulationImpl {
   Rng rng_;
 
   // cumulative counters
-  std::uint64_t predictions_ = 0, crossings_ = 0;
+  std::uint64_t predictions_ = 0, box_exits_ = 0;
   std::uint64_t events_done_ = 0, stale_ = 0, collisions_ = 0, wall_collisions_ = 0, exits_ = 0,
                 reflections_ = 0, reinsertions_ = 0;
 
@@ -365,8 +366,7 @@ SimulationImpl::SimulationImpl(const SceneDesc& scene)
   }
   boxes_.assign(n, NeighbourBox{0, 0, 0});
   lists_ = NeighbourLists(n);
-  for (std::uint32_t i = 0; i < n; ++i) place_box(i);
-  for (std::uint32_t i = 0; i < n; ++i) link(i, true);
+  relink_all();
   events_.assign(n, Event{});
   tick_key_ = static_cast<std::uint32_t>(n);
   queue_.reset(static_cast<std::uint32_t>(n) + 1);
@@ -454,13 +454,11 @@ void SimulationImpl::predict(std::uint32_t i, std::uint32_t exclude) {
   }
 
   // Opening corners: quartic, only on the window up to the earliest event so far.
-  if (box.near & (kNearCorner0 | kNearCorner1)) {
-    for (int c = 0; c < 2; ++c) {
-      if (!(box.near & (c == 0 ? kNearCorner0 : kNearCorner1))) continue;
-      const Vec2 rel = min_image(p - corner_[c]);
-      const double window = std::min(best, 1e6);
-      consider(corner_time(rel, v, {gx_, gy_}, d.r, window), Kind::Corner, static_cast<std::uint8_t>(c));
-    }
+  for (int c = 0; c < 2; ++c) {
+    if (!(box.near & (c == 0 ? kNearCorner0 : kNearCorner1))) continue;
+    const Vec2 rel = min_image(p - corner_[c]);
+    const double window = std::min(best, 1e6);
+    consider(corner_time(rel, v, {gx_, gy_}, d.r, window), Kind::Corner, static_cast<std::uint8_t>(c));
   }
 
   events_[i] = ev;
@@ -532,6 +530,13 @@ void SimulationImpl::link(std::uint32_t i, bool only_higher_ids) {
   }
 }
 
+void SimulationImpl::relink_all() {
+  lists_.clear();
+  const auto n = static_cast<std::uint32_t>(disks_.size());
+  for (std::uint32_t i = 0; i < n; ++i) place_box(i);
+  for (std::uint32_t i = 0; i < n; ++i) link(i, true);  // each pair once
+}
+
 void SimulationImpl::rebuild(std::uint32_t i) {
   lists_.unlink(i);
   place_box(i);
@@ -597,7 +602,7 @@ void SimulationImpl::do_disk_disk(std::uint32_t i, std::uint32_t j) {
 }
 
 void SimulationImpl::do_box_exit(std::uint32_t i) {
-  ++crossings_;
+  ++box_exits_;
   rebuild(i);
   // The trajectory is unchanged: partners' events with i stay valid (no counter bump).
   predict(i);
@@ -960,9 +965,7 @@ void SimulationImpl::set_state(const std::vector<Vec2>& position, const std::vec
     d.vy = velocity[i].y;
     ++d.counter;  // a disk waiting for re-insertion is placed too (place_box files it)
   }
-  lists_.clear();
-  for (std::uint32_t i = 0; i < disks_.size(); ++i) place_box(i);
-  for (std::uint32_t i = 0; i < disks_.size(); ++i) link(i, true);
+  relink_all();
   for (std::uint32_t i = 0; i < disks_.size(); ++i) predict(i);
   if (now_ == window_start_) start_window();  // the snapshot of this window shows the new state
 }

@@ -43,7 +43,7 @@ struct WorkCounters {
   std::uint64_t collisions = 0;    // disk–disk collisions executed
   std::uint64_t events = 0;        // events executed (all kinds, stale ones excluded)
   std::uint64_t stale = 0;         // popped events whose partner had changed (lazy invalidation)
-  std::uint64_t crossings = 0;     // cell-boundary crossings
+  std::uint64_t box_exits = 0;     // neighbour-box exits (each rebuilds one neighbour list)
   std::uint64_t predictions = 0;   // neighbourhood scans (full predictions)
 };
 

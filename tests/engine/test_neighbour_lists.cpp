@@ -69,5 +69,5 @@ TEST(NeighbourLists, PeriodicFramesStayInsideTheBox) {
   });
   EXPECT_EQ(frames, 200);
   EXPECT_LT(sim.max_overlap(), 1e-9);
-  EXPECT_GT(sim.work().crossings, 1000u);  // many box exits happened on the way
+  EXPECT_GT(sim.work().box_exits, 1000u);  // many box exits happened on the way
 }

@@ -55,7 +55,7 @@ TEST(DiskDiskTime, RandomAgainstBruteForce) {
   }
 }
 
-// ---------- quadratic crossings (walls, floor, lid, cell boundaries)
+// ---------- quadratic crossings (walls, floor, lid, neighbour-box edges)
 
 TEST(FirstDownwardCrossing, FreeFall) {
   EXPECT_NEAR(first_downward_crossing(1.0, 0.0, -1.0), std::sqrt(2.0), 1e-15);

@@ -420,7 +420,7 @@ void expect_round_off_pair_does_not_freeze_time(bool receding_in_recheck) {
   const RunStats st = sim.run_until(0.5, {});
   EXPECT_FALSE(st.interrupted) << st.stop_reason;
   EXPECT_GE(sim.time(), 0.5);
-  EXPECT_LT(st.events, 1000u);  // a few cell crossings, not a storm
+  EXPECT_LT(st.events, 1000u);  // a few box exits, not a storm
 }
 
 TEST(Simulation, PairRecedingInTheRecheckDoesNotFreezeTime) { expect_round_off_pair_does_not_freeze_time(true); }
