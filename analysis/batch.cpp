@@ -16,6 +16,7 @@ void validate_options(const AnalysisOptions& o) {
   if (!(o.max_lag > 0)) throw Error(fmt::format("--max-lag must be > 0, got {:g}", o.max_lag));
   if (o.blocks < 2) throw Error(fmt::format("--blocks must be at least 2, got {}", o.blocks));
   if (o.bootstrap < 0) throw Error(fmt::format("--bootstrap must be >= 0, got {}", o.bootstrap));
+  if (!(o.clog_time > 0)) throw Error(fmt::format("--clog-time must be > 0, got {:g}", o.clog_time));
   if (o.discard && !(*o.discard >= 0)) throw Error(fmt::format("--discard must be >= 0, got {:g}", *o.discard));
 }
 
@@ -44,7 +45,7 @@ BatchResult analyze_files(const std::vector<std::string>& files, const AnalysisO
     for (const auto& [file, message] : out.failed) why += "\n  " + message;
     throw Error(fmt::format("none of the {} run files could be analysed:{}", files.size(), why));
   }
-  out.sweep = analyze_sweep(std::move(runs));
+  out.sweep = analyze_sweep(std::move(runs), options.keep_clogged);
   return out;
 }
 

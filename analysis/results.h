@@ -171,6 +171,13 @@ struct RunAnalysis {
   FieldMaps fields;
   Value v_flow;  // flow speed = -(box mean of time-averaged v_y over region boxes) [d/time], > 0 downwards
   Value flux;    // outlet exits per unit time [1/time]
+  // A clogged hopper (an arch over the opening, paper §III): no disk left for
+  // at least AnalysisOptions::clog_time before the end of the run. Then the
+  // time of the last exit (the start of the run if none ever left); NaN while
+  // the hopper flows or has no outlet. Looked at over the whole run, not only
+  // the analysed part: a pile that jammed during the transient is jammed too.
+  double clogged_at = kNaN;
+  bool clogged() const { return std::isfinite(clogged_at); }
   MomentumBalance momentum;
   std::vector<Autocorrelation> autocorrelation;  // one per kQuantities, in that order
   std::vector<SpatialCorrelation> spatial;       // for each axis (y, then x), one per kQuantities
@@ -194,6 +201,7 @@ struct RunAnalysis {
 struct EnsemblePoint {
   double opening = kNaN;
   std::vector<std::size_t> members;  // indices into SweepAnalysis::runs
+  std::vector<std::size_t> clogged;  // runs of this opening that clogged, left out of `members` (not with keep_clogged)
   Value v_flow, flux;
   Value inv_v_flow;                  // 1 / v_flow [time/d]
   std::array<Value, 5> tau_01;       // per kQuantities
@@ -241,6 +249,8 @@ struct AnalysisOptions {
   std::uint64_t bootstrap_seed = 12345;  // deterministic resampling
   std::int64_t chain_windows = 4000;     // at most this many windows (after discard) for chains
   std::int64_t chunk_frames = 512;       // frames read per chunk (memory bound)
+  double clog_time = 10.0;               // no exit for this long before the end: the run clogged [time]
+  bool keep_clogged = false;             // average clogged runs into their ensembles anyway
 };
 
 // Analyses one run (streams its fields in chunks). Throws hopperflow::Error
@@ -252,10 +262,12 @@ struct AnalysisOptions {
 RunAnalysis analyze_run(const io::RunReader& run, const AnalysisOptions& options);
 
 // Groups runs by opening (ensembles), fits v_flow(A), τ(1/v_flow), power laws.
-// Works with one run (fits then report "not enough openings").
+// Works with one run (fits then report "not enough openings"). Clogged runs
+// are left out of their ensemble, with a warning, unless `keep_clogged`: a
+// jammed pile has no flow to measure and would bias every mean.
 //
 //   auto sweep = analysis::analyze_sweep(std::move(runs));
 //   if (sweep.A0.available()) fmt::print("A0 = {}\n", sweep.A0.value);
-SweepAnalysis analyze_sweep(std::vector<RunAnalysis> runs);
+SweepAnalysis analyze_sweep(std::vector<RunAnalysis> runs, bool keep_clogged = false);
 
 }  // namespace hopperflow::analysis

@@ -89,6 +89,23 @@ ChainStats chain_stats(const io::RunReader& run, std::int64_t f0, const Analysis
   return acc.finish();
 }
 
+// The time of the last exit if none followed for at least `quiet` before the
+// end of the run (exits: cumulative count at the end of each window); NaN if
+// disks kept leaving or the container has no outlet.
+double clog_time(const SceneDesc& scene, const std::vector<double>& exits, const std::vector<double>& times,
+                 double tau, double quiet) {
+  const bool outlet = scene.base == BaseKind::Hopper && scene.opening > 0 && !scene.periodic_y;
+  if (!outlet || exits.empty() || times.size() < exits.size()) return kNaN;
+  double last = times.front();
+  for (std::size_t k = exits.size(); k-- > 0;)
+    if (exits[k] > (k > 0 ? exits[k - 1] : 0.0)) {
+      last = times[k] + tau;
+      break;
+    }
+  const double end = times[exits.size() - 1] + tau;
+  return end - last >= quiet ? last : kNaN;
+}
+
 }  // namespace
 
 RunAnalysis analyze_run(const io::RunReader& run, const AnalysisOptions& opt) {
@@ -148,6 +165,7 @@ RunAnalysis analyze_run(const io::RunReader& run, const AnalysisOptions& opt) {
   std::vector<double> flux_blocks;
   for (auto [b, e] : blocks) flux_blocks.push_back((exits_before(e) - exits_before(b)) / ((e - b) * out.tau));
   out.flux = block_value((exits_before(used) - exits_before(0)) / (used * out.tau), flux_blocks);
+  out.clogged_at = clog_time(scene, exits, times, out.tau, opt.clog_time);
 
   // Momentum balance from the time-averaged maps, errors from the block maps.
   double mass = 0, area = 0;

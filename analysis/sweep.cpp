@@ -39,6 +39,7 @@ Value ensemble_value(const std::vector<Value>& v) {
 
 template <class Get>
 Value over_members(const std::vector<RunAnalysis>& runs, const std::vector<std::size_t>& members, Get get) {
+  if (members.empty()) return {kNaN, kNaN, "every run of this opening clogged"};
   std::vector<Value> v;
   for (auto i : members) v.push_back(get(runs[i]));
   return ensemble_value(v);
@@ -90,7 +91,7 @@ std::optional<std::string> region_uniformity_warning(const RunAnalysis& r) {
 
 }  // namespace
 
-SweepAnalysis analyze_sweep(std::vector<RunAnalysis> runs) {
+SweepAnalysis analyze_sweep(std::vector<RunAnalysis> runs, bool keep_clogged) {
   SweepAnalysis sw;
   std::stable_sort(runs.begin(), runs.end(), [](const RunAnalysis& a, const RunAnalysis& b) {
     return a.opening != b.opening ? a.opening < b.opening : a.seed < b.seed;
@@ -107,7 +108,9 @@ SweepAnalysis analyze_sweep(std::vector<RunAnalysis> runs) {
       sw.ensembles.back().opening = R[i].opening;
     }
     auto& e = sw.ensembles.back();
-    for (auto j : e.members) {
+    std::vector<std::size_t> same = e.members;
+    same.insert(same.end(), e.clogged.begin(), e.clogged.end());
+    for (auto j : same) {
       if (R[j].seed == R[i].seed)
         sw.warnings.push_back(fmt::format("{} and {} have the same opening {:g} and seed {}: the same run twice?",
                                           R[j].path, R[i].path, R[i].opening, R[i].seed));
@@ -116,6 +119,17 @@ SweepAnalysis analyze_sweep(std::vector<RunAnalysis> runs) {
             fmt::format("{} and {} are averaged as one ensemble (opening {:g}) but differ in "
                         "scene name or tau",
                         R[j].path, R[i].path, R[i].opening));
+    }
+    if (R[i].clogged()) {
+      sw.warnings.push_back(fmt::format(
+          "{}: clogged at t = {:.4g}: no disk left the hopper in the {:.4g} time units to the end of the run "
+          "(an arch over the opening A = {:g}); {}",
+          R[i].path, R[i].clogged_at, R[i].t_end - R[i].clogged_at, R[i].opening,
+          keep_clogged ? "kept in its ensemble (--keep-clogged)" : "left out of its ensemble (--keep-clogged keeps it)"));
+      if (!keep_clogged) {
+        e.clogged.push_back(i);
+        continue;
+      }
     }
     e.members.push_back(i);
   }

@@ -87,7 +87,8 @@ json run_json(const RunAnalysis& r) {
            {"ix", {r.region.ix0, r.region.ix1}},
            {"iy", {r.region.iy0, r.region.iy1}}}},
          {"v_flow", value_json(r.v_flow)},
-         {"flux", value_json(r.flux)}};
+         {"flux", value_json(r.flux)},
+         {"clogged_at", number(r.clogged_at)}};
   const auto& m = r.momentum;
   j["momentum_balance"] = {{"dx_sxy", value_json(m.dx_sxy)}, {"dx_syx", value_json(m.dx_syx)},
                            {"dy_syy", value_json(m.dy_syy)}, {"weight_density", value_json(m.weight_density)},
@@ -120,7 +121,10 @@ json ensemble_json(const EnsemblePoint& e, const std::vector<RunAnalysis>& runs)
          {"flux", value_json(e.flux)},     {"inv_v_flow", value_json(e.inv_v_flow)},
          {"y_s", value_json(e.y_s)},       {"dx_sxy", value_json(e.dx_sxy)},
          {"dy_syy", value_json(e.dy_syy)}, {"weight_density", value_json(e.weight_density)}};
+  j["members"] = json::array();
   for (auto i : e.members) j["members"].push_back(runs[i].path);
+  j["clogged"] = json::array();
+  for (auto i : e.clogged) j["clogged"].push_back(runs[i].path);
   for (std::size_t q = 0; q < kQuantities.size(); ++q) {
     const std::string n(name(kQuantities[q]));
     j["tau_01"][n] = value_json(e.tau_01[q]);
@@ -146,7 +150,9 @@ json summary_json(const SweepAnalysis& sw, const AnalysisOptions& o,
                   {"blocks", o.blocks},
                   {"bootstrap", o.bootstrap},
                   {"bootstrap_seed", o.bootstrap_seed},
-                  {"chain_windows", o.chain_windows}};
+                  {"chain_windows", o.chain_windows},
+                  {"clog_time", o.clog_time},
+                  {"keep_clogged", o.keep_clogged}};
   j["units"] = {{"length", "d (small-disk diameter)"},
                 {"time", "sqrt(d/g)"},
                 {"velocity", "d / sqrt(d/g)"},
@@ -175,11 +181,12 @@ void write_tables(const SweepAnalysis& sw, const AnalysisOptions& options, const
   {
     Csv t(dir / "runs.csv",
           "run,opening_d,seed,tau_time,t_begin_time,t_end_time,frames,region_y0_d,region_y1_d,wall_margin_d,"
-          "region_columns,region_rows,v_flow_d_per_time,v_flow_err_d_per_time,flux_per_time,flux_err_per_time");
+          "region_columns,region_rows,v_flow_d_per_time,v_flow_err_d_per_time,flux_per_time,flux_err_per_time,"
+          "clogged_at_time");
     for (const auto& r : sw.runs)
       t.row(r.path, r.opening, r.seed, r.tau, r.t_begin, r.t_end, r.frames, r.region.y0, r.region.y1,
             r.region.wall_margin, r.region.columns(), r.region.rows(), r.v_flow.value, r.v_flow.error, r.flux.value,
-            r.flux.error);
+            r.flux.error, r.clogged_at);
   }
   {
     Csv t(dir / "fields.csv",
@@ -268,11 +275,11 @@ void write_tables(const SweepAnalysis& sw, const AnalysisOptions& options, const
     Csv t(dir / "ensembles.csv",
           "opening_d,members,v_flow_d_per_time,v_flow_err,inv_v_flow_time_per_d,inv_v_flow_err,flux_per_time,"
           "flux_err,y_s_d,y_s_err_d,dx_sxy_mg_per_d2,dx_sxy_err,dy_syy_mg_per_d2,dy_syy_err,weight_density_mg_per_d2,"
-          "weight_density_err");
+          "weight_density_err,clogged_runs");
     for (const auto& e : sw.ensembles)
       t.row(e.opening, e.members.size(), e.v_flow.value, e.v_flow.error, e.inv_v_flow.value, e.inv_v_flow.error,
             e.flux.value, e.flux.error, e.y_s.value, e.y_s.error, e.dx_sxy.value, e.dx_sxy.error, e.dy_syy.value,
-            e.dy_syy.error, e.weight_density.value, e.weight_density.error);
+            e.dy_syy.error, e.weight_density.value, e.weight_density.error, e.clogged.size());
   }
   {
     Csv t(dir / "ensemble_scales.csv",
@@ -319,6 +326,7 @@ std::string text_summary(const SweepAnalysis& sw) {
     const auto* sxy = r.autocorr(Quantity::sxy);
     s += fmt::format("{}: A = {:g}, seed {}, t = {:g}..{:g} ({} frames)\n", r.path, r.opening, r.seed, r.t_begin,
                      r.t_end, r.frames);
+    if (r.clogged()) s += fmt::format("  CLOGGED at t = {:.4g} (no exit after that)\n", r.clogged_at);
     s += fmt::format("  v_flow = {}  flux = {} /time  tau_0.1(sxy) = {}\n", pm(r.v_flow), pm(r.flux),
                      sxy ? pm(sxy->tau_01) : "n/a");
     s += fmt::format("  lambda(vy) = {}  lambda(syy) = {}  (beta = {:g} fixed)\n",

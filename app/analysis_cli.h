@@ -32,6 +32,10 @@ struct AnalysisCli {
     cmd->add_option("--beta", o.beta, "Fixed stretched-exponential exponent")->capture_default_str();
     cmd->add_option("--blocks", o.blocks, "Contiguous time blocks for error bars and bootstrap")->capture_default_str();
     cmd->add_option("--bootstrap", o.bootstrap, "Bootstrap resamples of the blocks")->capture_default_str();
+    cmd->add_option("--clog-time", o.clog_time,
+                    "A run with no exit for this long before its end clogged [time]; it is left out of its ensemble")
+        ->capture_default_str();
+    cmd->add_flag("--keep-clogged", o.keep_clogged, "Average clogged runs into their ensembles anyway");
   }
 
   // The options with the region, wall margin and discard overrides applied.

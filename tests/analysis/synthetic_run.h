@@ -28,6 +28,7 @@ struct SyntheticRun {
   std::int64_t trajectory_every = 4, pairs_every = 2;
   std::int64_t background_pairs = 1;  // pairs (i, i+1) of single collisions among the other disks
   double region_y0 = 10, region_y1 = 30;
+  std::int64_t exits_stop = -1;  // >= 0: no exit in this window or later (a clogged hopper)
 };
 
 inline SceneDesc synthetic_scene(const SyntheticRun& s) {
@@ -89,7 +90,8 @@ inline void write_synthetic_run(const std::filesystem::path& path, const Synthet
     for (std::int64_t m = 0; m < s.background_pairs && s.chain + m + 2 < s.n; ++m)
       f.pairs.push_back({static_cast<std::uint32_t>(s.chain + 1 + m), static_cast<std::uint32_t>(s.chain + 2 + m), 1});
     f.diag = {};
-    f.diag.exits = static_cast<std::uint64_t>((k + 1) / 2);  // one exit every two windows
+    const std::int64_t k_exit = s.exits_stop >= 0 ? std::min(k, s.exits_stop - 1) : k;
+    f.diag.exits = static_cast<std::uint64_t>((k_exit + 1) / 2);  // one exit every two windows
     f.diag.reinsertions = f.diag.exits;
     f.diag.stress[0] = 1;
     f.diag.stress[3] = 5;  // compressive principal axis along y

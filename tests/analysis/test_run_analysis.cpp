@@ -91,6 +91,24 @@ TEST_F(RunAnalysisTest, KnownAnswers) {
   EXPECT_NEAR(c.lifetime.value, r.frames * s.tau, 1e-6);  // members for the whole run
 }
 
+// Exits stop at window 600 (t = 30) of 1000 (t = 50): clogged for 20 time
+// units, found with the default 10, not with 25; a flowing run never is.
+TEST_F(RunAnalysisTest, ClogFoundFromTheExitCount) {
+  EXPECT_FALSE(analyze_run(io::RunReader(dir_ / "a.h5"), {}).clogged());
+  testdata::SyntheticRun jam = spec_;
+  jam.exits_stop = 600;
+  testdata::write_synthetic_run(dir_ / "jam.h5", jam);
+  io::RunReader run(dir_ / "jam.h5");
+  const RunAnalysis r = analyze_run(run, {});
+  ASSERT_TRUE(r.clogged());
+  // The last exit is counted in window 599 (the count rises in odd windows), which ends at 600 tau.
+  EXPECT_NEAR(r.clogged_at, 600 * jam.tau, 1e-9);
+  AnalysisOptions patient;
+  patient.clog_time = 25;
+  EXPECT_FALSE(analyze_run(run, patient).clogged());
+  fs::remove(dir_ / "jam.h5");
+}
+
 TEST_F(RunAnalysisTest, ShortRunsAndBadRegionsNameFileAndRemedy) {
   io::RunReader run(dir_ / "a.h5");
   const std::string file = (dir_ / "a.h5").string();

@@ -114,5 +114,50 @@ TEST(Sweep, DuplicateSeedIsWarned) {
   EXPECT_NE(sw.warnings[0].find("seed 1"), std::string::npos) << sw.warnings[0];
 }
 
+// A clogged run (a jammed pile with a flow speed far off the law) must not
+// move its ensemble or the fits: it is left out, with a warning naming it.
+TEST(Sweep, CloggedRunsAreLeftOutOfTheirEnsemble) {
+  auto runs = sweep_runs();
+  RunAnalysis jammed = fake_run(4.0, 3, 0.0);
+  jammed.v_flow = {0.01, 0.001, {}};
+  jammed.t_end = 100;
+  jammed.clogged_at = 60;
+  runs.push_back(jammed);
+  const auto sw = analyze_sweep(runs);
+  const auto& e = sw.ensembles[2];  // A = 4
+  ASSERT_DOUBLE_EQ(e.opening, 4.0);
+  EXPECT_EQ(e.members.size(), 2u);
+  ASSERT_EQ(e.clogged.size(), 1u);
+  EXPECT_EQ(sw.runs[e.clogged[0]].seed, 3u);
+  EXPECT_NEAR(e.v_flow.value, 0.25 * (4.0 - kA0), 1e-12);  // the two flowing seeds only
+  EXPECT_NEAR(sw.A0.value, kA0, 1e-10);
+  ASSERT_EQ(sw.warnings.size(), 1u);
+  EXPECT_NE(sw.warnings[0].find("clogged at t = 60"), std::string::npos) << sw.warnings[0];
+  EXPECT_NE(sw.warnings[0].find(jammed.path), std::string::npos) << sw.warnings[0];
+
+  // Kept on request: then it does move the mean.
+  const auto kept = analyze_sweep(runs, true);
+  EXPECT_EQ(kept.ensembles[2].members.size(), 3u);
+  EXPECT_TRUE(kept.ensembles[2].clogged.empty());
+  EXPECT_LT(kept.ensembles[2].v_flow.value, 0.25 * (4.0 - kA0) - 0.1);
+}
+
+TEST(Sweep, AnOpeningWhereEveryRunClogged) {
+  auto runs = sweep_runs();
+  for (auto& r : runs)
+    if (r.opening == 3.0) r.clogged_at = 10;
+  const auto sw = analyze_sweep(runs);
+  const auto& e = sw.ensembles[0];
+  ASSERT_DOUBLE_EQ(e.opening, 3.0);
+  EXPECT_TRUE(e.members.empty());
+  EXPECT_EQ(e.clogged.size(), 2u);
+  EXPECT_FALSE(e.v_flow.available());
+  EXPECT_NE(e.v_flow.note.find("clogged"), std::string::npos) << e.v_flow.note;
+  // The fits use the four flowing openings and still find the exact laws.
+  ASSERT_TRUE(sw.A0.available());
+  EXPECT_NEAR(sw.A0.value, kA0, 1e-10);
+  EXPECT_EQ(sw.v_flow_linear.points, 4);
+}
+
 }  // namespace
 }  // namespace hopperflow::analysis
