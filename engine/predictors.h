@@ -19,11 +19,18 @@ inline constexpr double kNever = std::numeric_limits<double>::infinity();
 // already decreasing, else the time at which it starts decreasing again.
 //
 //   first_downward_crossing(1.0, 0.0, -2.0)   // -> 1.0 (free fall from height 1, g = 2)
+inline double first_downward_crossing(double h0, double v, double a);
+
+// The same without acceleration (a == 0): a straight line, no sqrt.
+//
+//   linear_crossing(2.0, -0.5)   // -> 4.0
+inline double linear_crossing(double h0, double v) {
+  if (v >= 0.0) return kNever;
+  return h0 <= 0.0 ? 0.0 : h0 / -v;
+}
+
 inline double first_downward_crossing(double h0, double v, double a) {
-  if (a == 0.0) {  // straight line (no acceleration along this direction): same result, no sqrt
-    if (v >= 0.0) return kNever;
-    return h0 <= 0.0 ? 0.0 : h0 / -v;
-  }
+  if (a == 0.0) return linear_crossing(h0, v);
   if (h0 <= 0.0) {
     // Touching or overlapping by round-off.
     if (v < 0.0) return 0.0;                 // moving in: contact now

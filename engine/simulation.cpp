@@ -28,6 +28,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "engine/aligned_allocator.h"
 #include "engine/cell_grid.h"
 #include "engine/collision_rules.h"
 #include "engine/event_queue.h"
@@ -64,8 +65,10 @@ static_assert(sizeof(Disk) == 56);
 // says which walls and opening corners a disk inside the box can reach.
 struct NeighbourBox {
   double cx, cy;
+  double r;  // the disk's radius, copied here so a list rebuild reads one record per candidate
   std::uint8_t near;
 };
+static_assert(sizeof(NeighbourBox) == 32);
 enum NearBits : std::uint8_t { kNearLeft = 1, kNearRight = 2, kNearFloor = 4, kNearLid = 8, kNearCorner0 = 16, kNearCorner1 = 32 };
 
 enum class Kind : std::uint8_t { None, Disk, BoxExit, Wall, Corner, Outlet, Reinsert };
@@ -198,7 +201,20 @@ class SimulationImpl {
   // --- events
   // Schedules disk i's earliest event. `exclude` (a disk id) is left out of
   // the disk–disk candidates: see do_disk_disk's round-off case.
-  void predict(std::uint32_t i, std::uint32_t exclude = kNoDisk);
+  void predict(std::uint32_t i, std::uint32_t exclude = kNoDisk) {
+    switch (shape_) {
+      case Shape::PeriodicGas: predict_as<false, false, true>(i, exclude); break;
+      case Shape::Container: predict_as<true, true, false>(i, exclude); break;
+      default: predict_as<true, true, true>(i, exclude); break;
+    }
+  }
+  // predict() compiled for one kind of scene: kGravity false drops every
+  // gravity term (exactly zero anyway), kWalls false every wall, floor, lid
+  // and corner test, kImages false the periodic image shift of partners
+  // (exactly zero anyway). The arithmetic left is the same, so every
+  // instantiation gives the same event times as the general one.
+  template <bool kGravity, bool kWalls, bool kImages>
+  void predict_as(std::uint32_t i, std::uint32_t exclude);
   void schedule_tick();
   void do_disk_disk(std::uint32_t i, std::uint32_t j);
   void do_box_exit(std::uint32_t i);
@@ -220,6 +236,8 @@ class SimulationImpl {
   void finish_frame();
 
   // scene constants
+  enum class Shape : std::uint8_t { General, PeriodicGas, Container };
+  Shape shape_ = Shape::General;  // which predict_as instantiation fits the scene
   double width_, height_, gx_, gy_;
   bool px_, py_, lid_, hopper_, gravity_;
   double open_lo_ = 0, open_hi_ = 0;  // centre x range of the outlet
@@ -235,7 +253,7 @@ class SimulationImpl {
   std::uint32_t tick_key_;
   CellGrid grid_;  // of neighbour-box centres (cells >= dmax + 2h: pairs that can meet are in 3 x 3 cells)
   std::vector<CellNeighbours> neighbours_;
-  std::vector<NeighbourBox> boxes_;
+  std::vector<NeighbourBox, AlignedAllocator<NeighbourBox>> boxes_;  // 64-byte aligned: a box never straddles two cache lines
   NeighbourLists lists_;
   double shift_x_[3], shift_y_[3];  // image shift of -1, 0, +1 periods
   double image_x_[9], image_y_[9];  // image shift by NeighbourLists::code
@@ -273,6 +291,8 @@ SimulationImpl::SimulationImpl(const SceneDesc& scene)
   lid_ = s.lid && !py_;
   hopper_ = !py_ && s.base == BaseKind::Hopper && s.opening > 0;
   tau_ = s.tau;
+  if (!gravity_ && px_ && py_) shape_ = Shape::PeriodicGas;
+  else if (!px_ && !py_) shape_ = Shape::Container;
   total_frames_ = static_cast<std::int64_t>(std::floor(s.duration / s.tau + 1e-9));
 
   double dmax = 0, dmin = 1e300;
@@ -364,7 +384,8 @@ SimulationImpl::SimulationImpl(const SceneDesc& scene)
     d.counter = 0;
     d.cell = -1;
   }
-  boxes_.assign(n, NeighbourBox{0, 0, 0});
+  boxes_.assign(n, NeighbourBox{0, 0, 0, 0});
+  for (std::size_t i = 0; i < n; ++i) boxes_[i].r = radius_[i];
   lists_ = NeighbourLists(n);
   relink_all();
   events_.assign(n, Event{});
@@ -383,10 +404,12 @@ void SimulationImpl::schedule_tick() {
   queue_.update(tick_key_, t);
 }
 
-void SimulationImpl::predict(std::uint32_t i, std::uint32_t exclude) {
+template <bool kGravity, bool kWalls, bool kImages>
+void SimulationImpl::predict_as(std::uint32_t i, std::uint32_t exclude) {
   ++predictions_;
   const Disk& d = disks_[i];
-  const Vec2 p = pos(d), v = vel(d);
+  const Vec2 p = kGravity ? pos(d) : Vec2{d.x + d.vx * s_, d.y + d.vy * s_};
+  const Vec2 v = kGravity ? vel(d) : Vec2{d.vx, d.vy};
   double best = kNever;
   Event ev;
   auto consider = [&](double t, Kind kind, std::uint8_t aux) {
@@ -399,12 +422,20 @@ void SimulationImpl::predict(std::uint32_t i, std::uint32_t exclude) {
   const NeighbourBox& box = boxes_[i];
 
   // Leaving the neighbour box (quadratic in time under gravity).
-  consider(first_downward_crossing(p.x - (box.cx - h_), v.x, gx_), Kind::BoxExit, kXLo);
-  consider(first_downward_crossing((box.cx + h_) - p.x, -v.x, -gx_), Kind::BoxExit, kXHi);
-  consider(first_downward_crossing(p.y - (box.cy - h_), v.y, gy_), Kind::BoxExit, kYLo);
-  consider(first_downward_crossing((box.cy + h_) - p.y, -v.y, -gy_), Kind::BoxExit, kYHi);
+  if constexpr (kGravity) {
+    consider(first_downward_crossing(p.x - (box.cx - h_), v.x, gx_), Kind::BoxExit, kXLo);
+    consider(first_downward_crossing((box.cx + h_) - p.x, -v.x, -gx_), Kind::BoxExit, kXHi);
+    consider(first_downward_crossing(p.y - (box.cy - h_), v.y, gy_), Kind::BoxExit, kYLo);
+    consider(first_downward_crossing((box.cy + h_) - p.y, -v.y, -gy_), Kind::BoxExit, kYHi);
+  } else {
+    consider(linear_crossing(p.x - (box.cx - h_), v.x), Kind::BoxExit, kXLo);
+    consider(linear_crossing((box.cx + h_) - p.x, -v.x), Kind::BoxExit, kXHi);
+    consider(linear_crossing(p.y - (box.cy - h_), v.y), Kind::BoxExit, kYLo);
+    consider(linear_crossing((box.cy + h_) - p.y, -v.y), Kind::BoxExit, kYHi);
+  }
 
   // Walls, floor, outlet and lid: only those a disk inside its box can reach.
+  if constexpr (kWalls) {
   if (box.near & kNearLeft) consider(first_downward_crossing(p.x - d.r, v.x, gx_), Kind::Wall, kLeft);
   if (box.near & kNearRight) consider(first_downward_crossing(width_ - d.r - p.x, -v.x, -gx_), Kind::Wall, kRight);
   if (box.near & kNearFloor) {
@@ -419,6 +450,7 @@ void SimulationImpl::predict(std::uint32_t i, std::uint32_t exclude) {
     }
   }
   if (box.near & kNearLid) consider(first_downward_crossing(height_ - d.r - p.y, -v.y, -gy_), Kind::Wall, kLid);
+  }
 
   // Disk–disk: the neighbour list, each entry with its periodic image.
   // Equal accelerations cancel: relative motion is a straight line, computed
@@ -435,8 +467,8 @@ void SimulationImpl::predict(std::uint32_t i, std::uint32_t exclude) {
     const std::uint32_t img = NeighbourLists::image(e);
     const Disk& o = disks[j];
     const double dvx = o.vx - dvx_i, dvy = o.vy - dvy_i;
-    const double drx = o.x + o.vx * s + (image_x_[img] - rx);
-    const double dry = o.y + o.vy * s + (image_y_[img] - ry);
+    const double drx = o.x + o.vx * s + ((kImages ? image_x_[img] : 0.0) - rx);
+    const double dry = o.y + o.vy * s + ((kImages ? image_y_[img] : 0.0) - ry);
     const double b = drx * dvx + dry * dvy;
     const double sigma = dr_i + o.r;
     const double c2 = drx * drx + dry * dry - sigma * sigma;
@@ -454,7 +486,7 @@ void SimulationImpl::predict(std::uint32_t i, std::uint32_t exclude) {
   }
 
   // Opening corners: quartic, only on the window up to the earliest event so far.
-  for (int c = 0; c < 2; ++c) {
+  for (int c = 0; c < (kWalls ? 2 : 0); ++c) {
     if (!(box.near & (c == 0 ? kNearCorner0 : kNearCorner1))) continue;
     const Vec2 rel = min_image(p - corner_[c]);
     const double window = std::min(best, 1e6);
@@ -524,7 +556,7 @@ void SimulationImpl::link(std::uint32_t i, bool only_higher_ids) {
       // Closest approach of the two boxes (each disk may be anywhere in its own).
       const double gx = std::max(std::abs(bj.cx + ox) - 2.0 * h_, 0.0);
       const double gy = std::max(std::abs(bj.cy + oy) - 2.0 * h_, 0.0);
-      const double reach = ri + disks_[j].r + reach_margin_;
+      const double reach = ri + bj.r + reach_margin_;
       if (gx * gx + gy * gy <= reach * reach) lists_.add_pair(i, j, NeighbourLists::code(nb.sx[q], nb.sy[q]));
     }
   }

@@ -3,7 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <map>
+#include <random>
 #include <vector>
 
 #include "engine/collision_rules.h"
@@ -67,6 +69,24 @@ TEST(FirstDownwardCrossing, Linear) {
   EXPECT_DOUBLE_EQ(first_downward_crossing(2.0, -4.0, 0.0), 0.5);
   EXPECT_EQ(first_downward_crossing(2.0, 4.0, 0.0), kNever);
   EXPECT_EQ(first_downward_crossing(2.0, 0.0, 0.0), kNever);
+}
+
+// The gravity-free predictor (engine/simulation.cpp uses it for gravity-free
+// scenes) must give the very same doubles as the general one with a = ±0,
+// or a gas would run differently from the same gas through the general path.
+TEST(FirstDownwardCrossing, LinearCrossingIsTheZeroAccelerationCaseBitForBit) {
+  EXPECT_DOUBLE_EQ(linear_crossing(2.0, -0.5), 4.0);
+  EXPECT_EQ(linear_crossing(-1e-17, -1.0), 0.0);  // overlapping by round-off, moving in
+  EXPECT_EQ(linear_crossing(-1e-17, 1.0), kNever);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int k = 0; k < 100000; ++k) {
+    const double h0 = k % 7 == 0 ? 0.0 : u(rng) * 0.3, v = k % 11 == 0 ? -0.0 : u(rng);
+    for (double a : {0.0, -0.0}) {
+      const double t = first_downward_crossing(h0, v, a), l = linear_crossing(h0, v);
+      ASSERT_EQ(std::memcmp(&t, &l, sizeof t), 0) << "h0 = " << h0 << ", v = " << v;
+    }
+  }
 }
 
 TEST(FirstDownwardCrossing, PushedAwayNeverArrives) {
