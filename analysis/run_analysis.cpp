@@ -89,11 +89,13 @@ ChainStats chain_stats(const io::RunReader& run, std::int64_t f0, const Analysis
   return acc.finish();
 }
 
-// The time of the last exit if none followed for at least `quiet` before the
-// end of the run (exits: cumulative count at the end of each window); NaN if
-// disks kept leaving or the container has no outlet.
-double clog_time(const SceneDesc& scene, const std::vector<double>& exits, const std::vector<double>& times,
-                 double tau, double quiet) {
+// The time a disk last reached the outlet (exit or reflection: with
+// hopper.reflect_probability = 1 none ever exits) if none did for at least
+// `quiet` before the end of the run (`outlet`: cumulative count at the end of
+// each window), or if the run was stopped for clogging (run.stop_when_clogged);
+// NaN if disks kept arriving or the container has no outlet.
+double clog_time(const SceneDesc& scene, const io::RunStatus& status, const std::vector<double>& exits,
+                 const std::vector<double>& times, double tau, double quiet) {
   const bool outlet = scene.base == BaseKind::Hopper && scene.opening > 0 && !scene.periodic_y;
   if (!outlet || exits.empty() || times.size() < exits.size()) return kNaN;
   double last = times.front();
@@ -103,7 +105,8 @@ double clog_time(const SceneDesc& scene, const std::vector<double>& exits, const
       break;
     }
   const double end = times[exits.size() - 1] + tau;
-  return end - last >= quiet ? last : kNaN;
+  const bool stopped_for_it = status.stop_reason.rfind("clogged", 0) == 0;
+  return stopped_for_it || end - last >= quiet ? last : kNaN;
 }
 
 }  // namespace
@@ -123,10 +126,29 @@ RunAnalysis analyze_run(const io::RunReader& run, const AnalysisOptions& opt) {
   if (nframes <= 0 || times.empty()) throw Error(fmt::format("{}: the run holds no complete frames", file));
   const double discard = opt.discard.value_or(scene.discard);
   const double t_end = times.back() + out.tau;
+  const auto exits = run.read_series("exits");
+  std::vector<double> at_outlet = run.read_series("reflections");
+  for (std::size_t k = 0; k < at_outlet.size() && k < exits.size(); ++k) at_outlet[k] += exits[k];
+  out.clogged_at = clog_time(scene, run.status(), at_outlet, times, out.tau, opt.clog_time);
+  out.t_end = t_end;
+  // A run that clogged, and was stopped for it, before enough frames were
+  // left to analyse: no numbers, but not an error (a sweep leaves it out).
+  auto too_short = [&](std::string why) {
+    if (!out.clogged()) throw Error(why);
+    const std::string note = fmt::format("clogged at t = {:.4g}, before enough frames to analyse", out.clogged_at);
+    out.v_flow = out.flux = {kNaN, kNaN, note};
+    out.t_begin = t_end;
+    // Maps of the right size, all "not available", so every reader can index them.
+    out.fields.grid = run.grid();
+    for (auto* v : {&out.fields.count, &out.fields.vx, &out.fields.vy, &out.fields.sxx, &out.fields.sxy,
+                    &out.fields.syx, &out.fields.syy, &out.fields.phi, &out.fields.ncoll})
+      v->assign(out.fields.grid.size(), kNaN);
+    return out;
+  };
   const auto f0 =
       static_cast<std::int64_t>(std::lower_bound(times.begin(), times.end(), discard - 1e-6 * out.tau) - times.begin());
   if (f0 >= nframes)
-    throw Error(
+    return too_short(
         fmt::format("{}: the run covers t = {:g}..{:g} ({} frames), but the first {:g} time units are "
                     "discarded as transient{}",
                     file, times.front(), t_end, nframes, discard,
@@ -137,7 +159,7 @@ RunAnalysis analyze_run(const io::RunReader& run, const AnalysisOptions& opt) {
   if (opt.max_lag_auto) max_lag = std::max<std::int64_t>(1, std::min<std::int64_t>(max_lag, used / opt.blocks / 2));
   const std::int64_t need = static_cast<std::int64_t>(opt.blocks) * 2 * max_lag;
   if (used < need)
-    throw Error(
+    return too_short(
         fmt::format("{}: {} frames ({:g} time units) remain after discarding {:g}, but a max lag of {:g} "
                     "with {} blocks needs at least {} frames ({:g} time units: every block must span twice "
                     "the max lag); lower --max-lag, --blocks or --discard",
@@ -160,12 +182,10 @@ RunAnalysis analyze_run(const io::RunReader& run, const AnalysisOptions& opt) {
   out.v_flow = block_value(-vy.mean(), v_blocks);
 
   // Outlet flux from the cumulative exit count at the end of each window.
-  const auto exits = run.read_series("exits");
   auto exits_before = [&](std::int64_t u) { return f0 + u > 0 ? exits[f0 + u - 1] : 0.0; };
   std::vector<double> flux_blocks;
   for (auto [b, e] : blocks) flux_blocks.push_back((exits_before(e) - exits_before(b)) / ((e - b) * out.tau));
   out.flux = block_value((exits_before(used) - exits_before(0)) / (used * out.tau), flux_blocks);
-  out.clogged_at = clog_time(scene, exits, times, out.tau, opt.clog_time);
 
   // Momentum balance from the time-averaged maps, errors from the block maps.
   double mass = 0, area = 0;

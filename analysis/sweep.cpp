@@ -123,7 +123,7 @@ SweepAnalysis analyze_sweep(std::vector<RunAnalysis> runs, bool keep_clogged) {
     if (R[i].clogged()) {
       sw.warnings.push_back(fmt::format(
           "{}: clogged at t = {:.4g}: no disk left the hopper in the {:.4g} time units to the end of the run "
-          "(an arch over the opening A = {:g}); {}",
+          "(the opening A = {:g} blocked, e.g. by an arch); {}",
           R[i].path, R[i].clogged_at, R[i].t_end - R[i].clogged_at, R[i].opening,
           keep_clogged ? "kept in its ensemble (--keep-clogged)" : "left out of its ensemble (--keep-clogged keeps it)"));
       if (!keep_clogged) {

@@ -107,7 +107,8 @@ void print_text(const nlohmann::json& j) {
   std::string reason = j["stop_reason"].get<std::string>();
   fmt::print("{}: {} run of scene '{}'{}\n", j["file"].get<std::string>(), complete ? "complete" : "INCOMPLETE",
              s["name"].get<std::string>(),
-             complete ? "" : fmt::format(" (stopped: {})", reason.empty() ? "no reason recorded" : reason));
+             complete ? (reason.empty() ? "" : fmt::format(" (ended early: {})", reason))
+                      : fmt::format(" (stopped: {})", reason.empty() ? "no reason recorded" : reason));
   const std::string base = s["hopper.base"].get<std::string>();
   fmt::print("  scene      {} disks, box {:g} x {:g}, {} base{}, mu = {:g}, mu_wall = {:g}, p = {:g}, "
              "seed {}\n",

@@ -25,6 +25,7 @@ struct ReproduceOptions {
   std::vector<double> openings{4, 5, 6, 7, 8};
   std::vector<std::uint64_t> seeds{1};
   double duration = 0;  // 0 = the scene's
+  double stop_clogged = 10;  // run.stop_when_clogged for every run (= analyze's --clog-time): a clogged hopper ends its run
   std::string out_dir;
   bool quiet = false;
 };
@@ -62,6 +63,7 @@ bool complete_run_exists(const fs::path& p, double opening, std::uint64_t seed, 
 
 void reproduce(const ReproduceOptions& opt) {
   if (!fs::exists(opt.scene)) throw Error(fmt::format("{}: scene file not found (--scene)", opt.scene));
+  if (!(opt.stop_clogged >= 0)) throw Error(fmt::format("--stop-clogged = {:g} must be >= 0 (0 = never)", opt.stop_clogged));
   fs::path runs = fs::path(opt.out_dir) / "runs";
   fs::create_directories(runs);
   std::vector<std::string> files;
@@ -77,7 +79,8 @@ void reproduce(const ReproduceOptions& opt) {
                                     "--set", fmt::format("hopper.opening={}", a),
                                     "--set", fmt::format("run.seed={}", seed),
                                     // one name per opening: seeds of an opening are one ensemble
-                                    "--set", fmt::format("name=\"A{:g}\"", a)};
+                                    "--set", fmt::format("name=\"A{:g}\"", a),
+                                    "--set", fmt::format("run.stop_when_clogged={}", opt.stop_clogged)};
       if (opt.duration > 0) {
         args.insert(args.end(), {"--set", fmt::format("run.duration={}", opt.duration), "--set",
                                  fmt::format("analysis.discard={}", opt.duration / 2)});
@@ -110,6 +113,9 @@ void add_reproduce_command(CLI::App& app) {
   cmd->add_option("--openings", opt->openings, "Openings A to run (comma separated)")->delimiter(',');
   cmd->add_option("--seeds", opt->seeds, "Seeds to run for each opening (comma separated)")->delimiter(',');
   cmd->add_option("--duration", opt->duration, "Simulated time per run (default: the scene's; discard = half)");
+  cmd->add_option("--stop-clogged", opt->stop_clogged,
+                  "End a run when no disk has left for this long (a clogged hopper; analysis leaves it out); 0 = never")
+      ->capture_default_str();
   cmd->add_option("-o,--output", opt->out_dir, "Output directory: runs/, tables/, figures/")->required();
   cmd->add_flag("-q,--quiet", opt->quiet, "No progress lines from the runs");
   cmd->callback([opt] { reproduce(*opt); });

@@ -84,31 +84,52 @@ class ProgressLine {
   bool quiet_, tty_, shown_ = false;
 };
 
-// Warns once when a hopper has had no exit for a long time: a jammed pile is a
-// physical outcome (small openings jam, paper §III), not an engine fault, but
-// it makes very many low-speed collisions per time unit, so the user should know.
+// Watches the exits of a hopper. A jammed pile (an arch over the opening) is
+// a physical outcome (small openings jam, paper §III), not an engine fault,
+// but it keeps making very many slow collisions: warn once after 10 time units
+// without an exit, and with run.stop_when_clogged = T > 0 ask the run to stop
+// after T (the run then ends as complete, with stop reason "clogged ...").
 class JamWatch {
  public:
   JamWatch(const SceneDesc& scene, bool quiet)
-      : active_(!quiet && scene.base == BaseKind::Hopper && !scene.periodic_y), opening_(scene.opening) {}
-  void see(const Frame& f, ProgressLine& progress) {
-    if (!active_ || warned_) return;
-    if (f.diag.exits != exits_) exits_ = f.diag.exits, since_ = f.time;
-    if (f.time - since_ < kQuietTime) return;
-    progress.end();
-    fmt::print(stderr,
-               "hopper run: warning: no disk has left through the opening since t = {:.1f}: the hopper has "
-               "probably jammed (opening A = {:g}); a jammed pile keeps making many slow collisions. "
-               "Ctrl-C keeps the frames so far.\n",
-               since_, opening_);
-    warned_ = true;
+      : outlet_(scene.base == BaseKind::Hopper && scene.opening > 0 && !scene.periodic_y),
+        quiet_(quiet),
+        opening_(scene.opening),
+        stop_after_(scene.stop_when_clogged) {}
+  // Returns true when the run should stop because the hopper clogged.
+  bool see(const Frame& f, ProgressLine& progress) {
+    if (!outlet_ || clogged_) return clogged_;
+    const double end = f.time + f.tau;  // exits are counted up to the end of the window
+    // Exits or reflections: with hopper.reflect_probability = 1 no disk ever exits.
+    const std::uint64_t at_outlet = f.diag.exits + f.diag.reflections;
+    if (at_outlet != at_outlet_) at_outlet_ = at_outlet, since_ = end;
+    const double quiet_for = end - since_;
+    if (stop_after_ > 0 && quiet_for >= stop_after_ - 1e-9) {
+      clogged_ = true;
+      reason_ = fmt::format("clogged: no disk left the hopper after t = {:.4g} (run.stop_when_clogged = {:g})",
+                            since_, stop_after_);
+      return true;
+    }
+    if (!quiet_ && !warned_ && quiet_for >= kWarnTime) {
+      progress.end();
+      fmt::print(stderr,
+                 "hopper run: warning: no disk has left through the opening since t = {:.1f}: the hopper has "
+                 "probably jammed (opening A = {:g}); a jammed pile keeps making many slow collisions. "
+                 "Ctrl-C keeps the frames so far; run.stop_when_clogged = T ends such a run after T.\n",
+                 since_, opening_);
+      warned_ = true;
+    }
+    return false;
   }
+  bool clogged() const { return clogged_; }
+  const std::string& reason() const { return reason_; }
 
  private:
-  static constexpr double kQuietTime = 10.0;  // time units without an exit
-  bool active_, warned_ = false;
-  double opening_, since_ = 0.0;
-  std::uint64_t exits_ = 0;
+  static constexpr double kWarnTime = 10.0;  // time units without an exit
+  bool outlet_, quiet_, warned_ = false, clogged_ = false;
+  double opening_, stop_after_, since_ = 0.0;
+  std::uint64_t at_outlet_ = 0;
+  std::string reason_;
 };
 
 io::RunStatus status_of(const engine::RunStats& st) {
@@ -145,12 +166,16 @@ void run_command(const RunOptions& opt) {
   Diagnostics last;
   ProgressLine progress(opt.quiet);
   engine::RunStats stats;
+  JamWatch jam(scene, opt.quiet);
   {
     StopSignals signals;
     try {
-      JamWatch jam(scene, opt.quiet);
-      stats = sim.run([&](const Frame& f) { writer.append(f), last = f.diag, jam.see(f, progress); }, &g_stop,
-                      [&](const engine::Progress& p) { progress.show(p); });
+      stats = sim.run(
+          [&](const Frame& f) {
+            writer.append(f), last = f.diag;
+            if (jam.see(f, progress)) g_stop = true;  // the engine stops at its next check (<= 4096 events)
+          },
+          &g_stop, [&](const engine::Progress& p) { progress.show(p); });
     } catch (const Error& e) {
       progress.end();
       io::RunStatus st;
@@ -162,7 +187,11 @@ void run_command(const RunOptions& opt) {
   }
   progress.end();
   io::RunStatus status = status_of(stats);
-  bool complete = !stats.interrupted && stats.sim_time >= scene.duration - 0.5 * scene.tau;
+  // A hopper that clogged and was stopped for it (run.stop_when_clogged) has
+  // ended as its scene asked: a complete run, its reason recorded in the file.
+  const bool clogged = jam.clogged() && g_signal == 0;
+  if (clogged) status.stop_reason = jam.reason();
+  bool complete = clogged || (!stats.interrupted && stats.sim_time >= scene.duration - 0.5 * scene.tau);
   if (!complete) {
     if (status.stop_reason.empty()) status.stop_reason = g_signal ? "signal" : "stopped early";
     writer.close_incomplete(status);
@@ -173,6 +202,9 @@ void run_command(const RunOptions& opt) {
     throw Error(fmt::format("run of {} did not complete: {}", opt.scene_path, status.stop_reason));
   }
   writer.finish(status);
+  if (clogged)
+    fmt::print(stderr, "hopper run: {}; stopped at t = {:.2f} of {:g}, {} frames in {}\n", jam.reason(), stats.sim_time,
+               scene.duration, stats.frames, out.string());
 
   if (opt.quiet) return;
   std::error_code ec;

@@ -71,6 +71,7 @@ struct SceneDesc {
   double tau = 0.05;          // tau: frame window length (fields, counts)
   std::uint64_t seed = 1;     // seed
   double max_wall_seconds = 0.0;  // max_wall_seconds: 0 = no limit (watchdog)
+  double stop_when_clogged = 0.0;  // stop_when_clogged: end the run after this long without an exit; 0 = never
 
   // [output]
   std::int64_t trajectory_every = 4;  // trajectory_every: store positions/velocities every k frames

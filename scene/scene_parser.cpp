@@ -53,6 +53,7 @@ constexpr KeySpec kKeys[] = {
     {"run.tau", Kind::Float},
     {"run.seed", Kind::Int},
     {"run.max_wall_seconds", Kind::Float},
+    {"run.stop_when_clogged", Kind::Float},
     {"output.trajectory_every", Kind::Int},
     {"output.pairs_every", Kind::Int},
     {"fields.box", Kind::Float},
@@ -188,6 +189,7 @@ class SceneReader {
     if (seed < 0) fail("run.seed", fmt::format("= {} must be >= 0", seed));
     s.seed = static_cast<std::uint64_t>(seed);
     get_float("run.max_wall_seconds", s.max_wall_seconds);
+    get_float("run.stop_when_clogged", s.stop_when_clogged);
 
     get_int("output.trajectory_every", s.trajectory_every);
     get_int("output.pairs_every", s.pairs_every);
@@ -377,6 +379,8 @@ class SceneReader {
     require(s.tau > 0, "run.tau", fmt::format("= {} must be > 0", s.tau));
     require(s.duration >= s.tau, "run.duration", fmt::format("= {} must be at least {}", s.duration, show("run.tau", s.tau)));
     require(s.max_wall_seconds >= 0, "run.max_wall_seconds", fmt::format("= {} must be >= 0 (0 = no limit)", s.max_wall_seconds));
+    require(s.stop_when_clogged >= 0, "run.stop_when_clogged",
+            fmt::format("= {} must be >= 0 (0 = never stop a clogged hopper)", s.stop_when_clogged));
 
     require(s.trajectory_every >= 1, "output.trajectory_every", fmt::format("= {} must be >= 1", s.trajectory_every));
     require(s.pairs_every >= 0, "output.pairs_every", fmt::format("= {} must be >= 0 (0 = never)", s.pairs_every));

@@ -4,10 +4,12 @@
 // exit rate and one hand-made chain of frequent colliders.
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <random>
 #include <string>
+#include <utility>
 
 #include "core/frame.h"
 #include "io/run_writer.h"
@@ -29,6 +31,7 @@ struct SyntheticRun {
   std::int64_t background_pairs = 1;  // pairs (i, i+1) of single collisions among the other disks
   double region_y0 = 10, region_y1 = 30;
   std::int64_t exits_stop = -1;  // >= 0: no exit in this window or later (a clogged hopper)
+  bool reflect_only = false;      // every disk at the outlet is reflected: the counts go to reflections
 };
 
 inline SceneDesc synthetic_scene(const SyntheticRun& s) {
@@ -92,6 +95,7 @@ inline void write_synthetic_run(const std::filesystem::path& path, const Synthet
     f.diag = {};
     const std::int64_t k_exit = s.exits_stop >= 0 ? std::min(k, s.exits_stop - 1) : k;
     f.diag.exits = static_cast<std::uint64_t>((k_exit + 1) / 2);  // one exit every two windows
+    if (s.reflect_only) std::swap(f.diag.exits, f.diag.reflections);
     f.diag.reinsertions = f.diag.exits;
     f.diag.stress[0] = 1;
     f.diag.stress[3] = 5;  // compressive principal axis along y

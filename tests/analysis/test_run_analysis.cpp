@@ -107,6 +107,15 @@ TEST_F(RunAnalysisTest, ClogFoundFromTheExitCount) {
   patient.clog_time = 25;
   EXPECT_FALSE(analyze_run(run, patient).clogged());
   fs::remove(dir_ / "jam.h5");
+
+  // hopper.reflect_probability = 1: disks reach the outlet and bounce back, none exits. Flowing.
+  testdata::SyntheticRun bounce = spec_;
+  bounce.reflect_only = true;
+  testdata::write_synthetic_run(dir_ / "bounce.h5", bounce);
+  const RunAnalysis b = analyze_run(io::RunReader(dir_ / "bounce.h5"), {});
+  EXPECT_FALSE(b.clogged()) << b.clogged_at;
+  EXPECT_EQ(b.flux.value, 0.0);
+  fs::remove(dir_ / "bounce.h5");
 }
 
 TEST_F(RunAnalysisTest, ShortRunsAndBadRegionsNameFileAndRemedy) {

@@ -203,6 +203,46 @@ TEST_F(Cli, SceneAndFileErrorsAreClear) {
   EXPECT_NE(r.output.find("not a hopperflow run file"), std::string::npos) << r.output;
 }
 
+// An opening narrower than every disk can never pass one: the hopper is
+// clogged from the start. run.stop_when_clogged ends the run as complete with
+// the reason recorded; analyze then leaves it out without failing, although
+// no frame is left after the discard.
+TEST_F(Cli, AClogEndsTheRunAndTheAnalysisLeavesItOut) {
+  fs::path scene = write_scene("tiny.toml", tiny_scene(50.0));
+  fs::path clog = dir_ / "clog.h5", flow = dir_ / "flow.h5";
+  Result run = sh(fmt::format("run {} -o {} --set hopper.opening=0.8 --set run.stop_when_clogged=0.5", scene.string(),
+                              clog.string()));
+  ASSERT_EQ(run.status, 0) << run.output;
+  EXPECT_NE(run.output.find("clogged: no disk left the hopper after t = 0"), std::string::npos) << run.output;
+  {
+    io::RunReader r(clog);
+    EXPECT_TRUE(r.status().complete);
+    EXPECT_EQ(r.status().stop_reason.rfind("clogged", 0), 0u) << r.status().stop_reason;
+    EXPECT_GE(r.frame_count(), 10);  // stops at its first check after t = 0.5
+    EXPECT_LT(r.frame_count(), 1000);
+    for (double e : r.read_series("exits")) EXPECT_EQ(e, 0.0);
+  }
+  Result info = sh(fmt::format("info {}", clog.string()));
+  EXPECT_NE(info.output.find("ended early: clogged"), std::string::npos) << info.output;
+  ASSERT_EQ(sh(fmt::format("run {} -o {} --quiet --set run.duration=5", scene.string(), flow.string())).status, 0);
+
+  fs::path tables = dir_ / "tables";
+  Result an = sh(fmt::format("analyze {} {} -o {}", clog.string(), flow.string(), tables.string()));
+  ASSERT_EQ(an.status, 0) << an.output;
+  EXPECT_NE(an.output.find("clog.h5: clogged at t = 0"), std::string::npos) << an.output;
+  std::ifstream js(tables / "summary.json");
+  auto j = nlohmann::json::parse(js);
+  ASSERT_EQ(j["ensembles"].size(), 2u);
+  EXPECT_DOUBLE_EQ(j["ensembles"][0]["opening"].get<double>(), 0.8);
+  EXPECT_TRUE(j["ensembles"][0]["members"].empty());
+  EXPECT_EQ(j["ensembles"][0]["clogged"].size(), 1u);
+  EXPECT_TRUE(j["ensembles"][0]["v_flow"]["value"].is_null());
+  EXPECT_EQ(j["ensembles"][1]["members"].size(), 1u);
+  EXPECT_GT(j["ensembles"][1]["v_flow"]["value"].get<double>(), 0.0);
+  EXPECT_DOUBLE_EQ(j["runs"][0]["clogged_at"].get<double>(), 0.0);
+  EXPECT_TRUE(j["runs"][1]["clogged_at"].is_null());
+}
+
 TEST_F(Cli, ReproduceRunsTheSweepAndSkipsFinishedRuns) {
   fs::path scene = write_scene("tiny.toml", tiny_scene(5.0));
   fs::path out = dir_ / "sweep";

@@ -251,6 +251,8 @@ INSTANTIATE_TEST_SUITE_P(
         ErrorCase{"field box larger than box", "version = 1\n[fields]\nbox = 21\n",
                   "x.toml:3: fields.box = 21 must be > 0 and at most the box size (20 x 76.5)"},
         ErrorCase{"negative seed", "version = 1\n[run]\nseed = -1\n", "x.toml:3: run.seed = -1 must be >= 0"},
+        ErrorCase{"negative clog stop", "version = 1\n[run]\nstop_when_clogged = -2\n",
+                  "x.toml:3: run.stop_when_clogged = -2 must be >= 0 (0 = never stop a clogged hopper)"},
         ErrorCase{"wall margin too wide", "version = 1\n[analysis]\nwall_margin = 10\n",
                   "x.toml:3: analysis.wall_margin = 10 must be >= 0 and leave part of box.width = 20 (default) (2 "
                   "margins < width)"}),
