@@ -436,20 +436,20 @@ void SimulationImpl::predict_as(std::uint32_t i, std::uint32_t exclude) {
 
   // Walls, floor, outlet and lid: only those a disk inside its box can reach.
   if constexpr (kWalls) {
-  if (box.near & kNearLeft) consider(first_downward_crossing(p.x - d.r, v.x, gx_), Kind::Wall, kLeft);
-  if (box.near & kNearRight) consider(first_downward_crossing(width_ - d.r - p.x, -v.x, -gx_), Kind::Wall, kRight);
-  if (box.near & kNearFloor) {
-    const double t_floor = first_downward_crossing(p.y - d.r, v.y, gy_);
-    if (!hopper_) {
-      consider(t_floor, Kind::Wall, kFloor);
-    } else {
-      if (t_floor < best && !in_opening(p.x + (v.x + 0.5 * gx_ * t_floor) * t_floor))
+    if (box.near & kNearLeft) consider(first_downward_crossing(p.x - d.r, v.x, gx_), Kind::Wall, kLeft);
+    if (box.near & kNearRight) consider(first_downward_crossing(width_ - d.r - p.x, -v.x, -gx_), Kind::Wall, kRight);
+    if (box.near & kNearFloor) {
+      const double t_floor = first_downward_crossing(p.y - d.r, v.y, gy_);
+      if (!hopper_) {
         consider(t_floor, Kind::Wall, kFloor);
-      const double t_out = first_downward_crossing(p.y, v.y, gy_);
-      if (t_out < best && in_opening(p.x + (v.x + 0.5 * gx_ * t_out) * t_out)) consider(t_out, Kind::Outlet, 0);
+      } else {
+        if (t_floor < best && !in_opening(p.x + (v.x + 0.5 * gx_ * t_floor) * t_floor))
+          consider(t_floor, Kind::Wall, kFloor);
+        const double t_out = first_downward_crossing(p.y, v.y, gy_);
+        if (t_out < best && in_opening(p.x + (v.x + 0.5 * gx_ * t_out) * t_out)) consider(t_out, Kind::Outlet, 0);
+      }
     }
-  }
-  if (box.near & kNearLid) consider(first_downward_crossing(height_ - d.r - p.y, -v.y, -gy_), Kind::Wall, kLid);
+    if (box.near & kNearLid) consider(first_downward_crossing(height_ - d.r - p.y, -v.y, -gy_), Kind::Wall, kLid);
   }
 
   // Disk–disk: the neighbour list, each entry with its periodic image.
