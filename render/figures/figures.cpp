@@ -147,6 +147,12 @@ std::vector<FigurePlan> plan_figures(const analysis::SweepAnalysis& sweep) {
   plans.push_back(lambda_vs_inverse_flow(groups));
   plans.push_back(vy_correlation_scaled(groups));
   plans.push_back(power_laws(sweep, groups));
+  // Runs, but none flowing: say why rather than "no fields" thirteen times.
+  if (groups.empty() && !sweep.runs.empty())
+    for (auto& p : plans)
+      if (!p.skipped.empty())
+        p.skipped = fmt::format("every run clogged ({} of {}), so no flow to draw; --keep-clogged draws them anyway",
+                                sweep.runs.size(), sweep.runs.size());
   return plans;
 }
 

@@ -154,6 +154,21 @@ TEST(Figures, SingleRunSkipsSweepOnlyFiguresWithAReason) {
   EXPECT_FALSE(fs::exists(dir / "fig07_tau_vs_inverse_flow.png"));
 }
 
+// Every run clogged (the analysis left them out of their ensembles): no
+// figure, and each skip says why instead of "no fields in the analysis".
+TEST(Figures, AllRunsCloggedSaysSo) {
+  auto sweep = figtest::synthetic_sweep({5});
+  sweep.runs[0].clogged_at = 12;
+  sweep.ensembles[0].clogged = sweep.ensembles[0].members;
+  sweep.ensembles[0].members.clear();
+  auto plans = figures::plan_figures(sweep);
+  ASSERT_EQ(plans.size(), 13u);
+  for (const auto& p : plans) {
+    EXPECT_FALSE(p.figure.has_value()) << p.name;
+    EXPECT_NE(p.skipped.find("every run clogged"), std::string::npos) << p.name << ": " << p.skipped;
+  }
+}
+
 TEST(Figures, NoOverlappingOrClippedLabels) {
   auto plans = figures::plan_figures(figtest::synthetic_sweep({4, 5, 6, 7, 8}));
   plot::FontMeasure measure;
