@@ -96,8 +96,7 @@ ChainStats chain_stats(const io::RunReader& run, std::int64_t f0, const Analysis
 // NaN if disks kept arriving or the container has no outlet.
 double clog_time(const SceneDesc& scene, const io::RunStatus& status, const std::vector<double>& exits,
                  const std::vector<double>& times, double tau, double quiet) {
-  const bool outlet = scene.base == BaseKind::Hopper && scene.opening > 0 && !scene.periodic_y;
-  if (!outlet || exits.empty() || times.size() < exits.size()) return kNaN;
+  if (!scene.has_outlet() || exits.empty() || times.size() < exits.size()) return kNaN;
   double last = times.front();
   for (std::size_t k = exits.size(); k-- > 0;)
     if (exits[k] > (k > 0 ? exits[k - 1] : 0.0)) {

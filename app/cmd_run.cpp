@@ -92,7 +92,7 @@ class ProgressLine {
 class JamWatch {
  public:
   JamWatch(const SceneDesc& scene, bool quiet)
-      : outlet_(scene.base == BaseKind::Hopper && scene.opening > 0 && !scene.periodic_y),
+      : outlet_(scene.has_outlet()),
         quiet_(quiet),
         opening_(scene.opening),
         stop_after_(scene.stop_when_clogged) {}

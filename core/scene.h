@@ -89,6 +89,9 @@ struct SceneDesc {
   // Provenance (not TOML keys): what was parsed and from where.
   std::string source_path;   // file the scene came from ("" if built in code)
   std::string toml_text;     // full scene text after --set overrides, stored in /parameters
+
+  // True if disks can leave through an opening in the base (the outlet rule applies).
+  bool has_outlet() const { return base == BaseKind::Hopper && opening > 0 && !periodic_y; }
 };
 
 // Mass of a disk of diameter d under `scene`: mass_density * d^2.

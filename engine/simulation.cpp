@@ -289,7 +289,7 @@ SimulationImpl::SimulationImpl(const SceneDesc& scene)
   py_ = s.periodic_y;
   gravity_ = gx_ != 0.0 || gy_ != 0.0;
   lid_ = s.lid && !py_;
-  hopper_ = !py_ && s.base == BaseKind::Hopper && s.opening > 0;
+  hopper_ = s.has_outlet();
   tau_ = s.tau;
   if (!gravity_ && px_ && py_) shape_ = Shape::PeriodicGas;
   else if (!px_ && !py_) shape_ = Shape::Container;
