@@ -104,8 +104,7 @@ double clog_time(const SceneDesc& scene, const io::RunStatus& status, const std:
       break;
     }
   const double end = times[exits.size() - 1] + tau;
-  const bool stopped_for_it = status.stop_reason.rfind("clogged", 0) == 0;
-  return stopped_for_it || end - last >= quiet ? last : kNaN;
+  return status.clogged() || end - last >= quiet ? last : kNaN;
 }
 
 }  // namespace

@@ -106,8 +106,8 @@ class JamWatch {
     const double quiet_for = end - since_;
     if (stop_after_ > 0 && quiet_for >= stop_after_ - 1e-9) {
       clogged_ = true;
-      reason_ = fmt::format("clogged: no disk left the hopper after t = {:.4g} (run.stop_when_clogged = {:g})",
-                            since_, stop_after_);
+      reason_ = fmt::format("{}: no disk left the hopper after t = {:.4g} (run.stop_when_clogged = {:g})",
+                            io::RunStatus::kClogged, since_, stop_after_);
       return true;
     }
     if (!quiet_ && !warned_ && quiet_for >= kWarnTime) {

@@ -13,6 +13,8 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/frame.h"
@@ -28,6 +30,10 @@ struct RunStatus {
   std::uint64_t events = 0, collisions = 0;
   double wall_seconds = 0.0;
   std::string stop_reason;
+  // A run ended by run.stop_when_clogged is complete, its reason starting with
+  // kClogged ("clogged: no disk left ..."); readers test for it with clogged().
+  static constexpr std::string_view kClogged = "clogged";
+  bool clogged() const { return std::string_view(stop_reason).substr(0, kClogged.size()) == kClogged; }
 };
 
 class RunWriterImpl;
