@@ -91,19 +91,19 @@ ChainStats chain_stats(const io::RunReader& run, std::int64_t f0, const Analysis
 
 // The time a disk last reached the outlet (exit or reflection: with
 // hopper.reflect_probability = 1 none ever exits) if none did for at least
-// `quiet` before the end of the run (`outlet`: cumulative count at the end of
-// each window), or if the run was stopped for clogging (run.stop_when_clogged);
+// `quiet` before the end of the run (`at_outlet`: cumulative count at the end
+// of each window), or if the run was stopped for clogging (run.stop_when_clogged);
 // NaN if disks kept arriving or the container has no outlet.
-double clog_time(const SceneDesc& scene, const io::RunStatus& status, const std::vector<double>& exits,
+double clog_time(const SceneDesc& scene, const io::RunStatus& status, const std::vector<double>& at_outlet,
                  const std::vector<double>& times, double tau, double quiet) {
-  if (!scene.has_outlet() || exits.empty() || times.size() < exits.size()) return kNaN;
+  if (!scene.has_outlet() || at_outlet.empty() || times.size() < at_outlet.size()) return kNaN;
   double last = times.front();
-  for (std::size_t k = exits.size(); k-- > 0;)
-    if (exits[k] > (k > 0 ? exits[k - 1] : 0.0)) {
+  for (std::size_t k = at_outlet.size(); k-- > 0;)
+    if (at_outlet[k] > (k > 0 ? at_outlet[k - 1] : 0.0)) {
       last = times[k] + tau;
       break;
     }
-  const double end = times[exits.size() - 1] + tau;
+  const double end = times[at_outlet.size() - 1] + tau;
   return status.clogged() || end - last >= quiet ? last : kNaN;
 }
 
