@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "engine/aligned_allocator.h"
 
 namespace hopperflow::engine {
 
@@ -86,7 +87,7 @@ class CellGrid {
   void grow() {
     const int old = capacity_;
     capacity_ *= 2;
-    std::vector<std::uint32_t> slots(count_.size() * capacity_, 0);
+    Slots slots(count_.size() * capacity_, 0);
     for (std::size_t c = 0; c < count_.size(); ++c)
       for (std::uint32_t k = 0; k < count_[c]; ++k) slots[c * capacity_ + k] = slots_[c * old + k];
     slots_.swap(slots);
@@ -98,8 +99,9 @@ class CellGrid {
   double cw_ = 1, ch_ = 1;
   int capacity_ = 1;
   std::vector<std::uint32_t> count_;
-  std::vector<std::uint32_t> slots_;
-  std::vector<std::uint32_t> slot_of_;
+  using Slots = std::vector<std::uint32_t, AlignedAllocator<std::uint32_t>>;
+  Slots slots_;
+  Slots slot_of_;
 };
 
 }  // namespace hopperflow::engine

@@ -11,9 +11,12 @@
 //   q.top_key();   // -> 1
 //   q.update(1, 3.0);
 //   q.top_key();   // -> 0
+#include <algorithm>
 #include <cstdint>
 #include <limits>
 #include <vector>
+
+#include "engine/aligned_allocator.h"
 
 namespace hopperflow::engine {
 
@@ -54,6 +57,7 @@ class EventQueue {
     std::uint32_t key;
   };
   static constexpr std::uint32_t kArity = 4;
+  static constexpr std::uint32_t kPrefetchFrom = 1u << 14;  // entries: 256 KiB of heap
 
   void place(std::uint32_t i, Entry e) {
     heap_[i] = e;
@@ -76,6 +80,12 @@ class EventQueue {
       const std::uint32_t first = kArity * i + 1;
       if (first >= n) break;
       const std::uint32_t last = first + kArity < n ? first + kArity : n;
+      // In a heap larger than the L2 cache each level is a cache miss: the
+      // grandchildren (16 entries, 256 bytes) are fetched while this level
+      // is compared. (In a small heap the extra work costs ~3 %.)
+      const std::uint32_t grand = kArity * first + 1;
+      if (n >= kPrefetchFrom && grand < n)
+        for (std::uint32_t g = 0; g < kArity * kArity; g += 4) __builtin_prefetch(&heap_[std::min(grand + g, n - 1)]);
       // Branch-free minimum of the children (conditional moves): the
       // comparisons are data-random, and mispredicted branches cost more
       // than the whole sift otherwise.
@@ -94,8 +104,8 @@ class EventQueue {
     place(i, e);
   }
 
-  std::vector<Entry> heap_;
-  std::vector<std::uint32_t> pos_;
+  std::vector<Entry, AlignedAllocator<Entry>> heap_;  // large heaps on huge pages (aligned_allocator.h)
+  std::vector<std::uint32_t, AlignedAllocator<std::uint32_t>> pos_;
 };
 
 }  // namespace hopperflow::engine

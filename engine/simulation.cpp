@@ -247,8 +247,8 @@ class SimulationImpl {
   double tau_;
   std::int64_t total_frames_;
 
-  std::vector<Disk> disks_;
-  std::vector<Event> events_;
+  std::vector<Disk, AlignedAllocator<Disk>> disks_;
+  std::vector<Event, AlignedAllocator<Event>> events_;
   EventQueue queue_;
   std::uint32_t tick_key_;
   CellGrid grid_;  // of neighbour-box centres (cells >= dmax + 2h: pairs that can meet are in 3 x 3 cells)
@@ -576,6 +576,8 @@ void SimulationImpl::rebuild(std::uint32_t i) {
 }
 
 void SimulationImpl::do_disk_disk(std::uint32_t i, std::uint32_t j) {
+  __builtin_prefetch(&boxes_[j]);  // read by predict(j), after the collision arithmetic
+  __builtin_prefetch(lists_.begin(j) - 1);
   Disk& a = disks_[i];
   Disk& b = disks_[j];
   const Vec2 pa = pos(a), pb = pos(b);
@@ -857,6 +859,10 @@ RunStats SimulationImpl::run(double t_end, const Simulation::FrameSink& sink, co
       continue;
     }
     if (s_ > kRebaseInterval) rebase();
+    // What every path below reads of disk `key`'s box and list, fetched while
+    // the event and the partner's counter are loaded (cache misses at large N).
+    __builtin_prefetch(&boxes_[key]);
+    __builtin_prefetch(lists_.begin(key) - 1);
     const Event ev = events_[key];
     if (storm_left > 0) storm.push_back({key, ev.partner, ev.kind, ev.aux});
     switch (ev.kind) {
