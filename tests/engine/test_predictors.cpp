@@ -8,6 +8,7 @@
 #include <random>
 #include <vector>
 
+#include "engine/aligned_allocator.h"
 #include "engine/collision_rules.h"
 #include "engine/event_queue.h"
 #include "engine/predictors.h"
@@ -234,6 +235,49 @@ TEST(EventQueue, PopOrderEqualsSortOrder) {
     ASSERT_EQ(q.top_key(), k);
     q.update(k, 2.0 + t);  // "pop": push far into the future
   }
+}
+
+// A heap above EventQueue's prefetch threshold (2^14 keys) takes the
+// sift-down path with prefetches: it must still give sorted order, under
+// updates in both directions.
+TEST(EventQueue, LargeHeapMatchesSortingUnderUpdates) {
+  Rng rng(11);
+  const std::uint32_t n = 70000;
+  EventQueue q(n);
+  std::vector<double> ref(n);
+  for (std::uint32_t k = 0; k < n; ++k) q.update(k, ref[k] = rng.uniform(0, 100));
+  for (int step = 0; step < 200000; ++step) {
+    // Pop the earliest and push it later (as an executed event does), and
+    // move one random key either way (as a re-prediction does).
+    const std::uint32_t top = q.top_key();
+    ASSERT_EQ(q.top_time(), ref[top]);
+    q.update(top, ref[top] += rng.uniform(0, 50));
+    const std::uint32_t k = static_cast<std::uint32_t>(rng.below(n));
+    q.update(k, ref[k] = rng.uniform(0, 200));
+  }
+  std::vector<double> sorted = ref;
+  std::sort(sorted.begin(), sorted.end());
+  for (double expected : sorted) {
+    ASSERT_EQ(q.top_time(), expected);
+    ASSERT_EQ(ref[q.top_key()], expected);
+    q.update(q.top_key(), kNever);
+  }
+}
+
+// Small blocks start on a cache line, blocks from 512 KiB on a 2 MiB (huge
+// page) boundary; contents survive growing across that size.
+TEST(AlignedAllocator, CacheLinesForSmallBlocksHugePagesForLarge) {
+  std::vector<std::uint32_t, AlignedAllocator<std::uint32_t>> v(16);
+  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(v.data()) % 64, 0u);
+  for (std::uint32_t k = 0; k < v.size(); ++k) v[k] = 3 * k + 1;
+  v.resize(kHugeFrom / sizeof(std::uint32_t) + 7);
+  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(v.data()) % kHugePage, 0u);
+  for (std::uint32_t k = 0; k < 16; ++k) ASSERT_EQ(v[k], 3 * k + 1);
+  v.back() = 42;  // the whole block is usable
+  v.resize(8);
+  v.shrink_to_fit();  // back to a small block
+  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(v.data()) % 64, 0u);
+  for (std::uint32_t k = 0; k < 8; ++k) ASSERT_EQ(v[k], 3 * k + 1);
 }
 
 // ---------- collision rules
