@@ -35,7 +35,14 @@ struct SceneDesc {
 
   // [particles]
   std::int64_t n = 1000;                                 // n
-  std::vector<Species> species{{1.0, 0.5}, {1.2, 0.5}};  // diameters, fractions
+  // diameters, fractions. Filled element by element: GCC 12 warns
+  // (-Wmaybe-uninitialized, a false positive) on an initializer list here.
+  std::vector<Species> species = [] {
+    std::vector<Species> v(2);
+    v[0] = {1.0, 0.5};
+    v[1] = {1.2, 0.5};
+    return v;
+  }();
   double mass_density = 1.0;  // mass = mass_density * d^2 (mass ∝ area; d = 1 -> m = 1)
 
   // [box]
