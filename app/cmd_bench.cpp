@@ -157,6 +157,17 @@ BenchResult run_bench(const BenchScene& b, int repeats, bool verbose) {
   return r;
 }
 
+// The kernel's transparent-huge-page mode ("always", "madvise", "never"; "" if
+// unknown): the engine asks for huge pages for its large arrays, which the
+// large-system numbers depend on, and "never" refuses them.
+std::string huge_page_mode() {
+  std::ifstream in("/sys/kernel/mm/transparent_hugepage/enabled");
+  std::string line;
+  std::getline(in, line);
+  const auto open = line.find('['), close = line.find(']');
+  return open != std::string::npos && close > open ? line.substr(open + 1, close - open - 1) : "";
+}
+
 }  // namespace
 
 void add_bench_command(CLI::App& app) {
@@ -185,6 +196,7 @@ void add_bench_command(CLI::App& app) {
       j["compiler"] = fmt::format("g++ {}.{}", __GNUC__, __GNUC_MINOR__);
       j["flags"] = "-O3 -fno-math-errno -ffp-contract=off (deterministic: no -ffast-math)";
       j["quick"] = opt->quick;
+      j["transparent_huge_pages"] = huge_page_mode();
       for (const BenchResult& r : results) {
         nlohmann::json s;
         s["name"] = r.bench.name;
@@ -221,6 +233,9 @@ void add_bench_command(CLI::App& app) {
       fmt::print("  {}: {:.2f} scans, {:.2f} stale, {:.2f} box exits;", r.bench.name, r.predictions_per_collision,
                  r.stale_per_collision, r.box_exits_per_collision);
     fmt::print("\n");
+    const std::string thp = huge_page_mode();
+    fmt::print("transparent huge pages: {}{}\n", thp.empty() ? "unknown" : thp,
+               thp == "never" ? " (the engine's large arrays get 4 KiB pages: large systems run slower)" : "");
     fmt::print("collisions/s: median over {} repeats of {} collisions each, per CPU second of the engine thread "
                "(wall-clock rate in '(wall)'; --quick: {}); bytes/disk = engine allocations (RSS growth: {})\n",
                repeats, opt->quick ? "3e5" : "3e6-4e6", opt->quick ? "yes" : "no",
