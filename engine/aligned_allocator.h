@@ -1,13 +1,13 @@
 #pragma once
 // AlignedAllocator — a std::vector allocator that starts the storage on a
-// cache-line boundary, so fixed-size records laid out in 64-byte blocks (the
-// event heap's groups of four children, a disk's neighbour-list block) each
-// sit in one cache line.
+// cache-line boundary, so fixed-size records laid out in 64-byte blocks (a
+// disk's neighbour-list block, 32-byte neighbour boxes) each sit in one cache
+// line.
 // Blocks of 512 KiB and more are rounded up to whole 2 MiB pages, start on a
 // 2 MiB boundary and ask the kernel for transparent huge pages (madvise:
 // Debian's default THP mode): a large system's events touch disks, lists and
-// heap entries all over tens of MB, and with 4 KiB pages nearly every such
-// access also misses the TLB.
+// heap entries all over tens of MB, and with 4 KiB pages many of those
+// accesses also miss the TLB (huge pages: gas N = 1e5 +12 %, README).
 //
 //   std::vector<std::uint32_t, AlignedAllocator<std::uint32_t>> v(16);
 //   reinterpret_cast<std::uintptr_t>(v.data()) % 64 == 0;   // true
