@@ -1,14 +1,21 @@
-// `hopper reproduce [--openings 4,5,6,7,8] [--seeds 1] [--duration T] -o DIR`:
+// `hopper reproduce [--openings 4,5,6,7,8] [--seeds 1] [--duration T] [--jobs K] -o DIR`:
 // the paper's sweep of openings. Runs each (opening, seed) with `hopper run`
-// (skipping runs whose complete file exists), then `hopper analyze` and
-// `hopper figures` on all of them. Every step re-invokes this executable,
-// so a step's failure or Ctrl-C is reported by that step itself.
+// (skipping runs whose complete file exists), up to K at once (one engine
+// per core), then `hopper analyze` and `hopper figures` on all of them.
+// Every step re-invokes this executable, so a step's failure or Ctrl-C is
+// reported by that step itself.
 #include <fmt/core.h>
 #include <fmt/ranges.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 
+#include <atomic>
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
+#include <map>
+#include <thread>
 
 #include "app/commands.h"
 #include "core/error.h"
@@ -28,10 +35,11 @@ struct ReproduceOptions {
   double stop_clogged = 10;  // run.stop_when_clogged for every run (= analyze's --clog-time): a clogged hopper ends its run
   std::string out_dir;
   bool quiet = false;
+  unsigned jobs = std::max(1u, std::thread::hardware_concurrency());  // runs at once
 };
 
-// Runs `hopper <args...>` and waits; returns its exit status (128+n if killed by signal n).
-int run_self(const std::vector<std::string>& args) {
+// Starts `hopper <args...>` (printing the command line) and returns its pid.
+pid_t spawn_self(const std::vector<std::string>& args) {
   std::vector<std::string> all{"/proc/self/exe"};
   all.insert(all.end(), args.begin(), args.end());
   std::vector<char*> argv;
@@ -41,11 +49,88 @@ int run_self(const std::vector<std::string>& args) {
   pid_t pid = 0;
   if (int err = posix_spawn(&pid, "/proc/self/exe", nullptr, nullptr, argv.data(), environ))
     throw Error(fmt::format("cannot start hopper {}: {}", args.empty() ? "" : args[0], std::strerror(err)));
+  return pid;
+}
+
+// A child's exit status (128+n if killed by signal n).
+int exit_status(int status) {
+  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 1;
+}
+
+// Runs `hopper <args...>` and waits; returns its exit status.
+int run_self(const std::vector<std::string>& args) {
+  const pid_t pid = spawn_self(args);
   int status = 0;
   while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
-  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 1;
+  return exit_status(status);
+}
+
+// SIGINT/SIGTERM while runs are going: stop starting new ones, pass the signal
+// on (a Ctrl-C reaches the children anyway; a `kill` of this process does
+// not), and wait for the running ones to finish their files.
+std::atomic<int> g_stop_signal{0};
+extern "C" void on_reproduce_signal(int sig) { g_stop_signal.store(sig); }
+
+struct SignalGuard {
+  struct sigaction old_int {}, old_term {};
+  SignalGuard() {
+    g_stop_signal = 0;
+    struct sigaction sa {};
+    sa.sa_handler = on_reproduce_signal;  // a handler, not SIG_IGN: exec resets it, so children keep theirs
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = 0;  // no SA_RESTART: waitpid returns EINTR
+    sigaction(SIGINT, &sa, &old_int);
+    sigaction(SIGTERM, &sa, &old_term);
+  }
+  ~SignalGuard() {
+    sigaction(SIGINT, &old_int, nullptr);
+    sigaction(SIGTERM, &old_term, nullptr);
+  }
+};
+
+struct PendingRun {
+  std::vector<std::string> args;
+  std::string label;  // "opening 5, seed 1"
+};
+
+// Runs the pending runs, up to `jobs` at once. Throws ExitCode{130} if
+// interrupted, Error naming the first failed run otherwise.
+void run_all(const std::vector<PendingRun>& todo, unsigned jobs) {
+  SignalGuard guard;
+  std::map<pid_t, std::string> running;
+  std::size_t next = 0;
+  int failed_rc = 0;
+  std::string failed;
+  bool interrupted = false, forwarded = false;
+  while (next < todo.size() || !running.empty()) {
+    while (!interrupted && failed_rc == 0 && g_stop_signal == 0 && next < todo.size() && running.size() < jobs) {
+      running.emplace(spawn_self(todo[next].args), todo[next].label);
+      ++next;
+    }
+    if (g_stop_signal != 0 && !forwarded) {
+      for (const auto& [pid, label] : running) kill(pid, g_stop_signal.load());
+      forwarded = interrupted = true;
+    }
+    if (running.empty()) break;
+    int status = 0;
+    const pid_t pid = waitpid(-1, &status, 0);
+    if (pid < 0) {
+      if (errno == EINTR) continue;
+      throw Error(fmt::format("hopper reproduce: waiting for the runs failed: {}", std::strerror(errno)));
+    }
+    const auto it = running.find(pid);
+    if (it == running.end()) continue;
+    const int rc = exit_status(status);
+    if (rc == 130 || rc == 128 + SIGINT || rc == 128 + SIGTERM) interrupted = true;
+    else if (rc != 0 && failed_rc == 0) failed_rc = rc, failed = it->second;
+    if (rc != 0 && running.size() > 1 && !interrupted)
+      fmt::print(stderr, "hopper reproduce: the run for {} failed; waiting for the runs still going\n", it->second);
+    running.erase(it);
+  }
+  if (interrupted) throw ExitCode{130};
+  if (failed_rc != 0) throw Error(fmt::format("hopper run for {} failed (exit status {})", failed, failed_rc));
 }
 
 // True if `p` is a complete run of this opening, seed and duration (0 = any).
@@ -67,6 +152,7 @@ void reproduce(const ReproduceOptions& opt) {
   fs::path runs = fs::path(opt.out_dir) / "runs";
   fs::create_directories(runs);
   std::vector<std::string> files;
+  std::vector<PendingRun> todo;
   for (double a : opt.openings)
     for (std::uint64_t seed : opt.seeds) {
       fs::path out = runs / fmt::format("A{:g}_seed{}.h5", a, seed);
@@ -85,11 +171,11 @@ void reproduce(const ReproduceOptions& opt) {
         args.insert(args.end(), {"--set", fmt::format("run.duration={}", opt.duration), "--set",
                                  fmt::format("analysis.discard={}", opt.duration / 2)});
       }
-      if (opt.quiet) args.push_back("--quiet");
-      int rc = run_self(args);
-      if (rc == 130) throw ExitCode{130};
-      if (rc != 0) throw Error(fmt::format("hopper run for opening {:g}, seed {} failed (exit status {})", a, seed, rc));
+      // Progress lines of runs side by side would overwrite each other.
+      if (opt.quiet || opt.jobs > 1) args.push_back("--quiet");
+      todo.push_back({std::move(args), fmt::format("opening {:g}, seed {}", a, seed)});
     }
+  run_all(todo, opt.jobs);
   std::vector<std::string> analyze{"analyze"}, figures{"figures"};
   analyze.insert(analyze.end(), files.begin(), files.end());
   figures.insert(figures.end(), files.begin(), files.end());
@@ -117,7 +203,10 @@ void add_reproduce_command(CLI::App& app) {
                   "End a run when no disk has left for this long (a clogged hopper; analysis leaves it out); 0 = never")
       ->capture_default_str();
   cmd->add_option("-o,--output", opt->out_dir, "Output directory: runs/, tables/, figures/")->required();
-  cmd->add_flag("-q,--quiet", opt->quiet, "No progress lines from the runs");
+  cmd->add_option("-j,--jobs", opt->jobs, "Runs at once (default: the number of cores; each run uses one)")
+      ->check(CLI::Range(1u, 256u))
+      ->capture_default_str();
+  cmd->add_flag("-q,--quiet", opt->quiet, "No progress lines from the runs (always quiet with --jobs > 1)");
   cmd->callback([opt] { reproduce(*opt); });
 }
 

@@ -268,4 +268,68 @@ TEST_F(Cli, ReproduceRunsTheSweepAndSkipsFinishedRuns) {
   EXPECT_EQ(io::RunReader(out / "runs" / "A3_seed1.h5").frame_count(), 60);
 }
 
+// Runs side by side give the same trajectories as one at a time, and both
+// complete with their tables.
+TEST_F(Cli, ReproduceWithJobsMatchesOneAtATime) {
+  fs::path scene = write_scene("tiny.toml", tiny_scene(5.0));
+  const std::string common = fmt::format("reproduce --scene {} --openings 2.5,3 --seeds 1,2 --duration 2 --quiet",
+                                         scene.string());
+  Result par = sh(fmt::format("{} --jobs 2 -o {}", common, (dir_ / "par").string()));
+  ASSERT_EQ(par.status, 0) << par.output;
+  Result one = sh(fmt::format("{} --jobs 1 -o {}", common, (dir_ / "one").string()));
+  ASSERT_EQ(one.status, 0) << one.output;
+  for (const char* name : {"A2.5_seed1.h5", "A2.5_seed2.h5", "A3_seed1.h5", "A3_seed2.h5"}) {
+    io::RunReader a(dir_ / "par" / "runs" / name), b(dir_ / "one" / "runs" / name);
+    ASSERT_TRUE(a.status().complete) << name;
+    ASSERT_EQ(a.frame_count(), b.frame_count()) << name;
+    EXPECT_EQ(a.status().events, b.status().events) << name;
+    const std::int64_t last = a.trajectory_frames().back();
+    const auto pa = a.read_positions(last), pb = b.read_positions(last);
+    ASSERT_EQ(pa.size(), pb.size());
+    for (std::size_t k = 0; k < pa.size(); ++k) {
+      ASSERT_EQ(pa[k].x, pb[k].x) << name << " disk " << k;
+      ASSERT_EQ(pa[k].y, pb[k].y) << name << " disk " << k;
+    }
+  }
+  EXPECT_TRUE(fs::exists(dir_ / "par" / "tables" / "summary.json"));
+}
+
+// A SIGTERM to reproduce (not to its children) stops the runs going, which
+// leave readable incomplete files, starts no more, and exits with 130; a
+// second call resumes and finishes the sweep.
+TEST_F(Cli, ReproduceStopsItsRunsOnSigtermAndResumes) {
+  fs::path scene = write_scene("tiny.toml", tiny_scene(5.0));
+  fs::path out = dir_ / "sweep";
+  const std::string exe = HOPPER_EXE, sc = scene.string(), o = out.string();
+  std::vector<char*> argv{const_cast<char*>(exe.c_str()), const_cast<char*>("reproduce"),
+                          const_cast<char*>("--scene"), const_cast<char*>(sc.c_str()),
+                          const_cast<char*>("--openings"), const_cast<char*>("3,3.5,4"),
+                          const_cast<char*>("--duration"), const_cast<char*>("4000"),
+                          const_cast<char*>("--jobs"), const_cast<char*>("2"),
+                          const_cast<char*>("-o"), const_cast<char*>(o.c_str()), nullptr};
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, exe.c_str(), nullptr, nullptr, argv.data(), environ), 0);
+  const fs::path p1 = out / "runs" / "A3_seed1.h5.part", p2 = out / "runs" / "A3.5_seed1.h5.part";
+  for (int i = 0; i < 400 && !(fs::exists(p1) && fs::exists(p2)); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ASSERT_TRUE(fs::exists(p1) && fs::exists(p2));  // two runs going at once
+  EXPECT_FALSE(fs::exists(out / "runs" / "A4_seed1.h5.part"));
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  kill(pid, SIGTERM);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  for (const fs::path& p : {p1, p2}) {
+    io::RunReader r(p);  // stopped cleanly: readable, marked incomplete
+    EXPECT_FALSE(r.status().complete) << p;
+  }
+  EXPECT_FALSE(fs::exists(out / "runs" / "A4_seed1.h5.part"));  // never started
+  EXPECT_FALSE(fs::exists(out / "runs" / "A4_seed1.h5"));
+  Result again = sh(fmt::format("reproduce --scene {} --openings 3,3.5,4 --duration 2 --quiet -o {}", sc, o));
+  ASSERT_EQ(again.status, 0) << again.output;
+  for (const char* name : {"A3_seed1.h5", "A3.5_seed1.h5", "A4_seed1.h5"})
+    EXPECT_TRUE(io::RunReader(out / "runs" / name).status().complete) << name;
+}
+
 }  // namespace
