@@ -125,8 +125,11 @@ void run_all(const std::vector<PendingRun>& todo, unsigned jobs) {
     const int rc = exit_status(status);
     if (rc == 130 || rc == 128 + SIGINT || rc == 128 + SIGTERM) interrupted = true;
     else if (rc != 0 && failed_rc == 0) failed_rc = rc, failed = it->second;
-    if (rc != 0 && running.size() > 1 && !interrupted)
-      fmt::print(stderr, "hopper reproduce: the run for {} failed; waiting for the runs still going\n", it->second);
+    if (rc == 0) fmt::print(stderr, "hopper reproduce: run for {} done\n", it->second);
+    else if (interrupted) fmt::print(stderr, "hopper reproduce: run for {} stopped\n", it->second);
+    else
+      fmt::print(stderr, "hopper reproduce: run for {} failed (exit status {}){}\n", it->second, rc,
+                 running.size() > 1 ? "; waiting for the runs still going" : "");
     running.erase(it);
   }
   if (interrupted) throw ExitCode{130};

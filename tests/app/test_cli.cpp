@@ -276,6 +276,7 @@ TEST_F(Cli, ReproduceWithJobsMatchesOneAtATime) {
                                          scene.string());
   Result par = sh(fmt::format("{} --jobs 2 -o {}", common, (dir_ / "par").string()));
   ASSERT_EQ(par.status, 0) << par.output;
+  EXPECT_NE(par.output.find("run for opening 2.5, seed 2 done"), std::string::npos) << par.output;
   Result one = sh(fmt::format("{} --jobs 1 -o {}", common, (dir_ / "one").string()));
   ASSERT_EQ(one.status, 0) << one.output;
   for (const char* name : {"A2.5_seed1.h5", "A2.5_seed2.h5", "A3_seed1.h5", "A3_seed2.h5"}) {
