@@ -52,12 +52,11 @@ namespace {
 // position and the exit velocity as plain values.
 struct Disk {
   double x, y, vx, vy;
-  double r;
-  double m;
+  double r;               // the mass is mass_of(r): computed, not stored, to keep the record at 48 bytes
   std::uint32_t counter;  // bumped whenever the trajectory jumps (collision, re-insertion)
   std::int32_t cell;      // grid cell of the neighbour-box centre; -1 while waiting for re-insertion
 };
-static_assert(sizeof(Disk) == 56);
+static_assert(sizeof(Disk) == 48);
 
 // A disk's neighbour box: the square of half-width h around the position it
 // had when its neighbour list was built. The disk stays inside until its
@@ -145,6 +144,10 @@ class SimulationImpl {
   double t_ref_ = 0.0, s_ = 0.0;  // reference time of the stored trajectories, s_ = now_ - t_ref_
 
  private:
+  // A disk's mass from its radius: disk_mass (mass ∝ d^2) with d = 2 r, the
+  // very operations of the scene's definition, so the same double.
+  double mass_of(double r) const { return disk_mass(scene_, 2.0 * r); }
+
   // --- geometry helpers
   // Position and velocity of an active disk now.
   Vec2 pos(const Disk& d) const { return {d.x + (d.vx + 0.5 * gx_ * s_) * s_, d.y + (d.vy + 0.5 * gy_ * s_) * s_}; }
@@ -380,7 +383,6 @@ SimulationImpl::SimulationImpl(const SceneDesc& scene)
     d.vx = init.velocity[i].x;
     d.vy = init.velocity[i].y;
     d.r = radius_[i];
-    d.m = disk_mass(s, 2.0 * d.r);
     d.counter = 0;
     d.cell = -1;
   }
@@ -597,7 +599,7 @@ void SimulationImpl::do_disk_disk(std::uint32_t i, std::uint32_t j) {
     predict(i, j);
     return;
   }
-  const PairImpulse p = collide_disks(va, vb, a.m, b.m, n, disk_law_);
+  const PairImpulse p = collide_disks(va, vb, mass_of(a.r), mass_of(b.r), n, disk_law_);
   // Velocity jumps at fixed position: the reference-time values shift by dv and -dv s.
   const Vec2 dva = va - vel(a), dvb = vb - vel(b);
   a.vx += dva.x;
@@ -774,8 +776,8 @@ void SimulationImpl::start_window() {
       f.vx[box] += v.x;
       f.vy[box] += v.y;
       f.phi[box] += M_PI * d.r * d.r;
-      ke += 0.5 * d.m * norm2(v);
-      pe -= d.m * (gx_ * p.x + gy_ * p.y);
+      ke += 0.5 * mass_of(d.r) * norm2(v);
+      pe -= mass_of(d.r) * (gx_ * p.x + gy_ * p.y);
     }
     frame_.position[i] = {wrap_x(p.x), wrap_y(p.y)};  // a periodic trajectory may run up to h past the edge
     frame_.velocity[i] = v;
@@ -1013,8 +1015,8 @@ Diagnostics SimulationImpl::diagnostics() const {
   for (const Disk& d : disks_) {
     if (d.cell < 0) continue;
     const Vec2 p = pos(d), v = vel(d);
-    dg.kinetic_energy += 0.5 * d.m * norm2(v);
-    dg.potential_energy -= d.m * (gx_ * p.x + gy_ * p.y);
+    dg.kinetic_energy += 0.5 * mass_of(d.r) * norm2(v);
+    dg.potential_energy -= mass_of(d.r) * (gx_ * p.x + gy_ * p.y);
   }
   fill_counters(dg);
   return dg;
