@@ -42,7 +42,20 @@ namespace hopperflow::engine {
 
 namespace {
 
-// Hot per-disk state (48 bytes). The free-flight trajectory is stored as
+enum class Kind : std::uint8_t { None, Disk, BoxExit, Wall, Corner, Outlet, Reinsert };
+
+// A disk's scheduled event (its earliest); the time is in the EventQueue.
+struct Event {
+  std::uint32_t partner = 0;
+  std::uint32_t partner_counter = 0;
+  Kind kind = Kind::None;
+  std::uint8_t aux = 0;
+};
+
+// Hot per-disk state: one 64-byte cache line, which also holds the disk's
+// scheduled event, so popping an event and starting on it read one line
+// (paper hopper and gas N = 1000 +2-3 %; the mass is computed from the
+// radius, not stored). The free-flight trajectory is stored as
 // position and velocity extrapolated to the common reference time t_ref:
 //   r(t) = (x, y) + (vx, vy) s + g s^2 / 2,   v(t) = (vx, vy) + g s,   s = t - t_ref,
 // so a disk–disk prediction needs no per-partner time and gravity cancels
@@ -50,13 +63,14 @@ namespace {
 // stays small and no precision is lost over long runs.
 // While waiting for re-insertion (cell = -1) x, y, vx, vy hold the parked
 // position and the exit velocity as plain values.
-struct Disk {
+struct alignas(64) Disk {
   double x, y, vx, vy;
-  double r;               // the mass is mass_of(r): computed, not stored, to keep the record at 48 bytes
+  double r;               // the mass is mass_of(r), computed, not stored
   std::uint32_t counter;  // bumped whenever the trajectory jumps (collision, re-insertion)
   std::int32_t cell;      // grid cell of the neighbour-box centre; -1 while waiting for re-insertion
+  Event event;            // the disk's scheduled event
 };
-static_assert(sizeof(Disk) == 48);
+static_assert(sizeof(Disk) == 64);
 
 // A disk's neighbour box: the square of half-width h around the position it
 // had when its neighbour list was built. The disk stays inside until its
@@ -70,7 +84,6 @@ struct NeighbourBox {
 static_assert(sizeof(NeighbourBox) == 32);
 enum NearBits : std::uint8_t { kNearLeft = 1, kNearRight = 2, kNearFloor = 4, kNearLid = 8, kNearCorner0 = 16, kNearCorner1 = 32 };
 
-enum class Kind : std::uint8_t { None, Disk, BoxExit, Wall, Corner, Outlet, Reinsert };
 enum WallId : std::uint8_t { kLeft, kRight, kFloor, kLid };
 enum BoxSide : std::uint8_t { kXLo, kXHi, kYLo, kYHi };
 
@@ -83,12 +96,6 @@ struct CellNeighbours {
 };
 static_assert(sizeof(CellNeighbours) <= 64);
 
-struct Event {
-  std::uint32_t partner = 0;
-  std::uint32_t partner_counter = 0;
-  Kind kind = Kind::None;
-  std::uint8_t aux = 0;
-};
 
 constexpr std::uint32_t kNoDisk = 0xFFFFFFFFu;
 // Normal relative speeds below this fraction of the disks' speeds are
@@ -251,7 +258,6 @@ class SimulationImpl {
   std::int64_t total_frames_;
 
   std::vector<Disk, AlignedAllocator<Disk>> disks_;
-  std::vector<Event, AlignedAllocator<Event>> events_;
   EventQueue queue_;
   std::uint32_t tick_key_;
   CellGrid grid_;  // of neighbour-box centres (cells >= dmax + 2h: pairs that can meet are in 3 x 3 cells)
@@ -390,7 +396,6 @@ SimulationImpl::SimulationImpl(const SceneDesc& scene)
   for (std::size_t i = 0; i < n; ++i) boxes_[i].r = radius_[i];
   lists_ = NeighbourLists(n);
   relink_all();
-  events_.assign(n, Event{});
   tick_key_ = static_cast<std::uint32_t>(n);
   queue_.reset(static_cast<std::uint32_t>(n) + 1);
   for (std::uint32_t i = 0; i < n; ++i) predict(i);
@@ -495,7 +500,7 @@ void SimulationImpl::predict_as(std::uint32_t i, std::uint32_t exclude) {
     consider(corner_time(rel, v, {gx_, gy_}, d.r, window), Kind::Corner, static_cast<std::uint8_t>(c));
   }
 
-  events_[i] = ev;
+  disks_[i].event = ev;
   queue_.update(i, best < kNever ? now_ + best : kNever);
 }
 
@@ -733,7 +738,7 @@ void SimulationImpl::try_reinsert(std::uint32_t i) {
     return;
   }
   // No room now: keep the disk pending and retry shortly (a disk is never lost).
-  events_[i] = Event{0, 0, Kind::Reinsert, 0};
+  d.event = Event{0, 0, Kind::Reinsert, 0};
   queue_.update(i, now_ + kReinsertRetry);
 }
 
@@ -865,7 +870,7 @@ RunStats SimulationImpl::run(double t_end, const Simulation::FrameSink& sink, co
     // the event and the partner's counter are loaded (cache misses at large N).
     __builtin_prefetch(&boxes_[key]);
     __builtin_prefetch(lists_.begin(key) - 1);
-    const Event ev = events_[key];
+    const Event ev = disks_[key].event;
     if (storm_left > 0) storm.push_back({key, ev.partner, ev.kind, ev.aux});
     switch (ev.kind) {
       case Kind::Disk:
@@ -1033,7 +1038,7 @@ void SimulationImpl::fill_counters(Diagnostics& dg) const {
 }
 
 std::size_t SimulationImpl::bytes() const {
-  return disks_.capacity() * sizeof(Disk) + events_.capacity() * sizeof(Event) +
+  return disks_.capacity() * sizeof(Disk) +
          neighbours_.capacity() * sizeof(CellNeighbours) + boxes_.capacity() * sizeof(NeighbourBox) +
          lists_.bytes() +
          queue_.size() * (sizeof(double) + 2 * sizeof(std::uint32_t)) + grid_.bytes() +
