@@ -96,7 +96,6 @@ struct CellNeighbours {
 };
 static_assert(sizeof(CellNeighbours) <= 64);
 
-
 constexpr std::uint32_t kNoDisk = 0xFFFFFFFFu;
 // Normal relative speeds below this fraction of the disks' speeds are
 // round-off (doubles carry ~1e-16): treated as grazing, not as a collision.
