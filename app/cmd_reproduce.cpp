@@ -10,7 +10,6 @@
 #include <spawn.h>
 #include <sys/wait.h>
 
-#include <atomic>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -18,6 +17,7 @@
 #include <thread>
 
 #include "app/commands.h"
+#include "app/stop_signals.h"
 #include "core/error.h"
 #include "io/run_reader.h"
 
@@ -67,50 +67,30 @@ int run_self(const std::vector<std::string>& args) {
   return exit_status(status);
 }
 
-// SIGINT/SIGTERM while runs are going: stop starting new ones, pass the signal
-// on (a Ctrl-C reaches the children anyway; a `kill` of this process does
-// not), and wait for the running ones to finish their files.
-std::atomic<int> g_stop_signal{0};
-extern "C" void on_reproduce_signal(int sig) { g_stop_signal.store(sig); }
-
-struct SignalGuard {
-  struct sigaction old_int {}, old_term {};
-  SignalGuard() {
-    g_stop_signal = 0;
-    struct sigaction sa {};
-    sa.sa_handler = on_reproduce_signal;  // a handler, not SIG_IGN: exec resets it, so children keep theirs
-    sigemptyset(&sa.sa_mask);
-    sa.sa_flags = 0;  // no SA_RESTART: waitpid returns EINTR
-    sigaction(SIGINT, &sa, &old_int);
-    sigaction(SIGTERM, &sa, &old_term);
-  }
-  ~SignalGuard() {
-    sigaction(SIGINT, &old_int, nullptr);
-    sigaction(SIGTERM, &old_term, nullptr);
-  }
-};
-
 struct PendingRun {
   std::vector<std::string> args;
   std::string label;  // "opening 5, seed 1"
 };
 
-// Runs the pending runs, up to `jobs` at once. Throws ExitCode{130} if
-// interrupted, Error naming the first failed run otherwise.
+// Runs the pending runs, up to `jobs` at once. On SIGINT/SIGTERM it starts no
+// more, passes the signal on (a Ctrl-C reaches the children anyway, a `kill`
+// of this process does not) and waits for the running ones to finish their
+// files. Throws ExitCode{130} if interrupted, Error naming the first failed
+// run otherwise.
 void run_all(const std::vector<PendingRun>& todo, unsigned jobs) {
-  SignalGuard guard;
+  StopSignals signals;
   std::map<pid_t, std::string> running;
   std::size_t next = 0;
   int failed_rc = 0;
   std::string failed;
   bool interrupted = false, forwarded = false;
   while (next < todo.size() || !running.empty()) {
-    while (!interrupted && failed_rc == 0 && g_stop_signal == 0 && next < todo.size() && running.size() < jobs) {
+    while (!interrupted && failed_rc == 0 && !StopSignals::flag() && next < todo.size() && running.size() < jobs) {
       running.emplace(spawn_self(todo[next].args), todo[next].label);
       ++next;
     }
-    if (g_stop_signal != 0 && !forwarded) {
-      for (const auto& [pid, label] : running) kill(pid, g_stop_signal.load());
+    if (StopSignals::flag() && !forwarded) {
+      for (const auto& [pid, label] : running) kill(pid, StopSignals::signal());
       forwarded = interrupted = true;
     }
     if (running.empty()) break;
@@ -123,7 +103,7 @@ void run_all(const std::vector<PendingRun>& todo, unsigned jobs) {
     const auto it = running.find(pid);
     if (it == running.end()) continue;
     const int rc = exit_status(status);
-    if (rc == 130 || rc == 128 + SIGINT || rc == 128 + SIGTERM) interrupted = true;
+    if (rc == 128 + SIGINT || rc == 128 + SIGTERM) interrupted = true;  // hopper run exits 130 on either
     else if (rc != 0 && failed_rc == 0) failed_rc = rc, failed = it->second;
     if (rc == 0) fmt::print(stderr, "hopper reproduce: run for {} done\n", it->second);
     else if (interrupted) fmt::print(stderr, "hopper reproduce: run for {} stopped\n", it->second);

@@ -2,16 +2,14 @@
 // scene and write its run file. SIGINT/SIGTERM stop at the last complete
 // window and leave OUT.h5.part, readable and marked incomplete (exit 130).
 #include <fmt/core.h>
-#include <signal.h>
 #include <unistd.h>
 
-#include <atomic>
 #include <chrono>
 #include <cstdint>
-#include <csignal>
 #include <filesystem>
 
 #include "app/commands.h"
+#include "app/stop_signals.h"
 #include "core/error.h"
 #include "engine/simulation.h"
 #include "io/run_writer.h"
@@ -19,39 +17,6 @@
 
 namespace hopperflow::app {
 namespace {
-
-std::atomic<bool> g_stop{false};
-std::atomic<int> g_signal{0};
-
-extern "C" void on_stop_signal(int sig) {
-  g_signal.store(sig);
-  g_stop.store(true);
-}
-
-// Installs the stop-flag handler for SIGINT and SIGTERM while alive and
-// restores the previous handlers after. SA_RESETHAND: a second Ctrl-C kills.
-class StopSignals {
- public:
-  StopSignals() {
-    g_stop = false;
-    g_signal = 0;
-    struct sigaction sa {};
-    sa.sa_handler = on_stop_signal;
-    sigemptyset(&sa.sa_mask);
-    sa.sa_flags = SA_RESETHAND;
-    sigaction(SIGINT, &sa, &old_int_);
-    sigaction(SIGTERM, &sa, &old_term_);
-  }
-  ~StopSignals() {
-    sigaction(SIGINT, &old_int_, nullptr);
-    sigaction(SIGTERM, &old_term_, nullptr);
-  }
-  StopSignals(const StopSignals&) = delete;
-  StopSignals& operator=(const StopSignals&) = delete;
-
- private:
-  struct sigaction old_int_ {}, old_term_ {};
-};
 
 std::string duration_text(double seconds) {
   if (!(seconds >= 0) || seconds > 1e8) return "?";
@@ -173,9 +138,9 @@ void run_command(const RunOptions& opt) {
       stats = sim.run(
           [&](const Frame& f) {
             writer.append(f), last = f.diag;
-            if (jam.see(f, progress)) g_stop = true;  // the engine stops at its next check (<= 4096 events)
+            if (jam.see(f, progress)) StopSignals::flag() = true;  // the engine stops at its next check (<= 4096 events)
           },
-          &g_stop, [&](const engine::Progress& p) { progress.show(p); });
+          &StopSignals::flag(), [&](const engine::Progress& p) { progress.show(p); });
     } catch (const Error& e) {
       progress.end();
       io::RunStatus st;
@@ -189,16 +154,16 @@ void run_command(const RunOptions& opt) {
   io::RunStatus status = status_of(stats);
   // A hopper that clogged and was stopped for it (run.stop_when_clogged) has
   // ended as its scene asked: a complete run, its reason recorded in the file.
-  const bool clogged = jam.clogged() && g_signal == 0;
+  const bool clogged = jam.clogged() && StopSignals::signal() == 0;
   if (clogged) status.stop_reason = jam.reason();
   bool complete = clogged || (!stats.interrupted && stats.sim_time >= scene.duration - 0.5 * scene.tau);
   if (!complete) {
-    if (status.stop_reason.empty()) status.stop_reason = g_signal ? "signal" : "stopped early";
+    if (status.stop_reason.empty()) status.stop_reason = StopSignals::signal() ? "signal" : "stopped early";
     writer.close_incomplete(status);
     fmt::print(stderr, "hopper run: stopped at t = {:.2f} of {:g} ({}); {} finished frames (t < {:g}) are in {} (marked incomplete)\n",
                stats.sim_time, scene.duration, status.stop_reason, stats.frames, stats.frames * scene.tau,
                writer.temp_path().string());
-    if (g_signal) throw ExitCode{130};
+    if (StopSignals::signal()) throw ExitCode{130};
     throw Error(fmt::format("run of {} did not complete: {}", opt.scene_path, status.stop_reason));
   }
   writer.finish(status);
