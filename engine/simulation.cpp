@@ -780,8 +780,9 @@ void SimulationImpl::start_window() {
       f.vx[box] += v.x;
       f.vy[box] += v.y;
       f.phi[box] += M_PI * d.r * d.r;
-      ke += 0.5 * mass_of(d.r) * norm2(v);
-      pe -= mass_of(d.r) * (gx_ * p.x + gy_ * p.y);
+      const double m = mass_of(d.r);
+      ke += 0.5 * m * norm2(v);
+      pe -= m * (gx_ * p.x + gy_ * p.y);
     }
     frame_.position[i] = {wrap_x(p.x), wrap_y(p.y)};  // a periodic trajectory may run up to h past the edge
     frame_.velocity[i] = v;
@@ -1019,8 +1020,9 @@ Diagnostics SimulationImpl::diagnostics() const {
   for (const Disk& d : disks_) {
     if (d.cell < 0) continue;
     const Vec2 p = pos(d), v = vel(d);
-    dg.kinetic_energy += 0.5 * mass_of(d.r) * norm2(v);
-    dg.potential_energy -= mass_of(d.r) * (gx_ * p.x + gy_ * p.y);
+    const double m = mass_of(d.r);
+    dg.kinetic_energy += 0.5 * m * norm2(v);
+    dg.potential_energy -= m * (gx_ * p.x + gy_ * p.y);
   }
   fill_counters(dg);
   return dg;
