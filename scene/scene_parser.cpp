@@ -200,6 +200,13 @@ class SceneReader {
     if (get_floats("analysis.region_y", region)) {
       if (region.size() != 2) fail("analysis.region_y", fmt::format("must be [y0, y1] (2 numbers), got {}", region.size()));
       s.region_y0 = region[0], s.region_y1 = region[1];
+    } else if (s.region_y1 > s.height) {
+      // The paper's region [35, 70] of H = 76.5 does not fit a lower box:
+      // take the same fractions of this box's height instead of refusing a
+      // scene whose only fault is a default it never asked for.
+      const SceneDesc paper;
+      s.region_y0 = paper.region_y0 / paper.height * s.height;
+      s.region_y1 = paper.region_y1 / paper.height * s.height;
     }
     get_float("analysis.wall_margin", s.wall_margin);
 

@@ -107,6 +107,23 @@ wall_margin = 0
   EXPECT_DOUBLE_EQ(s.field_box, 3.0);
 }
 
+// A box lower than 70 d cannot hold the paper's region [35, 70]: the default
+// follows the box (the same fractions of H) instead of refusing the scene;
+// a region the user writes is kept exactly, and a tall box keeps [35, 70].
+TEST(SceneParser, DefaultRegionFollowsALowBox) {
+  SceneDesc low = parse_scene_text("version = 1\n[particles]\nn = 1\n[box]\nwidth = 5\nheight = 10\n"
+                                   "[hopper]\nbase = \"closed\"\n", "x.toml");
+  EXPECT_DOUBLE_EQ(low.region_y0, 35.0 / 76.5 * 10.0);
+  EXPECT_DOUBLE_EQ(low.region_y1, 70.0 / 76.5 * 10.0);
+  SceneDesc tall = parse_scene_text("version = 1\n[box]\nheight = 90\n", "x.toml");
+  EXPECT_DOUBLE_EQ(tall.region_y0, 35.0);
+  EXPECT_DOUBLE_EQ(tall.region_y1, 70.0);
+  SceneDesc given = parse_scene_text("version = 1\n[particles]\nn = 10\n[box]\nheight = 10\n"
+                                     "[analysis]\nregion_y = [1, 9]\n", "x.toml");
+  EXPECT_DOUBLE_EQ(given.region_y0, 1.0);
+  EXPECT_DOUBLE_EQ(given.region_y1, 9.0);
+}
+
 TEST(SceneParser, FractionsAreNormalised) {
   SceneDesc s = parse_scene_text("version = 1\n[particles]\ndiameters = [1, 1.2, 1.4]\nfractions = [1, 1, 2]\n", "x");
   ASSERT_EQ(s.species.size(), 3u);
