@@ -18,6 +18,7 @@ namespace {
 // of disks in each box, over the frames from `first` on. Streams the fields.
 struct FlowVelocity {
   double mean_vy = 0.0;
+  double disk_frames = 0.0;  // disks counted in the region, summed over the frames (0: no data)
   std::int64_t first_frame = 0, frames = 0;
   bool after_discard = true;
 };
@@ -51,6 +52,7 @@ FlowVelocity mean_flow_velocity(const io::RunReader& run) {
       }
   }
   out.mean_vy = weight > 0 ? sum / weight : 0.0;
+  out.disk_frames = weight;
   return out;
 }
 
@@ -94,7 +96,8 @@ nlohmann::json info_json(const io::RunReader& run) {
   j["wall_seconds"] = st.wall_seconds;
   j["events_per_second"] = st.wall_seconds > 0 ? static_cast<double>(st.events) / st.wall_seconds : 0.0;
   j["collisions_per_second"] = st.wall_seconds > 0 ? static_cast<double>(st.collisions) / st.wall_seconds : 0.0;
-  j["mean_vy"] = flow.mean_vy;
+  // null when no disk ever was in the region (e.g. a pile below it): "no flow data", not v_y = 0.
+  j["mean_vy"] = flow.disk_frames > 0 ? nlohmann::json(flow.mean_vy) : nlohmann::json(nullptr);
   j["mean_vy_frames"] = flow.frames;
   j["mean_vy_over"] = flow.after_discard ? "frames after discard" : "all frames (run shorter than discard)";
   return j;
@@ -124,8 +127,10 @@ void print_text(const nlohmann::json& j) {
   fmt::print("  outlet     {} exits, {} reflections, {} re-insertions\n", j["exits"].get<std::uint64_t>(),
              j["reflections"].get<std::uint64_t>(), j["reinsertions"].get<std::uint64_t>());
   auto region = s["analysis.region_y"];
-  fmt::print("  flow       mean v_y = {:.4f} in y in [{:g}, {:g}], {:g} from the walls, over {} {}\n",
-             j["mean_vy"].get<double>(), region[0].get<double>(), region[1].get<double>(),
+  fmt::print("  flow       {} in y in [{:g}, {:g}], {:g} from the walls, over {} {}\n",
+             j["mean_vy"].is_null() ? std::string("no disk in the region: no mean v_y")
+                                    : fmt::format("mean v_y = {:.4f}", j["mean_vy"].get<double>()),
+             region[0].get<double>(), region[1].get<double>(),
              num("analysis.wall_margin"), j["mean_vy_frames"].get<std::int64_t>(), j["mean_vy_over"].get<std::string>());
   fmt::print("  speed      {:.2f} M events/s ({:.2f} M collisions/s) over {:.1f} s wall time\n",
              j["events_per_second"].get<double>() / 1e6, j["collisions_per_second"].get<double>() / 1e6,

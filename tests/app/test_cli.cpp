@@ -105,6 +105,22 @@ TEST_F(Cli, RunThenInfoAgree) {
   EXPECT_NE(text.output.find("complete run of scene 'tiny'"), std::string::npos) << text.output;
 }
 
+// A pile that never reaches the analysis region has no flow velocity there:
+// info says so (JSON null) instead of printing v_y = 0 as if it were measured.
+TEST_F(Cli, InfoSaysWhenNoDiskWasInTheRegion) {
+  fs::path scene = write_scene("pile.toml", "version = 1\n[particles]\nn = 20\n[box]\nwidth = 10\nheight = 36\n"
+                                            "[hopper]\nbase = \"closed\"\n[init]\nfill_height = 5\n"
+                                            "[run]\nduration = 2\ntau = 0.1\n"
+                                            "[analysis]\ndiscard = 0\nregion_y = [30, 35]\n");
+  fs::path out = dir_ / "pile.h5";
+  ASSERT_EQ(sh(fmt::format("run {} -o {}", scene.string(), out.string())).status, 0);
+  Result info = sh(fmt::format("info {} --json", out.string()));
+  ASSERT_EQ(info.status, 0) << info.output;
+  EXPECT_TRUE(nlohmann::json::parse(info.output)["mean_vy"].is_null()) << info.output;
+  Result text = sh(fmt::format("info {}", out.string()));
+  EXPECT_NE(text.output.find("no disk in the region"), std::string::npos) << text.output;
+}
+
 TEST_F(Cli, OverridesAreStoredAndSameSeedGivesSameData) {
   fs::path scene = write_scene("tiny.toml", tiny_scene(2.0));
   fs::path a = dir_ / "a.h5", b = dir_ / "b.h5";
