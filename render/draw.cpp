@@ -1,5 +1,6 @@
 #include "render/draw.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fmt/core.h>
 #include <unordered_map>
@@ -256,6 +257,7 @@ void Canvas::clear(Color color) {
   impl_->vertices.clear();
   impl_->batches.clear();
   impl_->gl->bind_draw_framebuffer();
+  glDisable(GL_SCISSOR_TEST);  // glClear obeys the scissor: a clip must not survive into the next frame
   glClearColor(color.r, color.g, color.b, color.a);
   glClear(GL_COLOR_BUFFER_BIT);
 }
@@ -356,6 +358,20 @@ void Canvas::image(const Image& img, Vec2 p0, Vec2 p1, Color tint) {
   m.use(kImageProgram, tex);
   m.quad({Impl::vert({p0.x, p0.y}, tint, 0, 0, 0, 0, kImage), Impl::vert({p1.x, p0.y}, tint, 1, 0, 0, 0, kImage),
           Impl::vert({p1.x, p1.y}, tint, 1, 1, 0, 0, kImage), Impl::vert({p0.x, p1.y}, tint, 0, 1, 0, 0, kImage)});
+}
+
+void Canvas::clip(Vec2 p0, Vec2 p1) {
+  impl_->flush_draws();  // shapes so far are drawn unclipped
+  const int x0 = static_cast<int>(std::floor(std::min(p0.x, p1.x))), x1 = static_cast<int>(std::ceil(std::max(p0.x, p1.x)));
+  const int y0 = static_cast<int>(std::floor(std::min(p0.y, p1.y))), y1 = static_cast<int>(std::ceil(std::max(p0.y, p1.y)));
+  impl_->gl->bind_draw_framebuffer();
+  glEnable(GL_SCISSOR_TEST);
+  glScissor(x0, impl_->gl->height() - y1, x1 - x0, y1 - y0);  // GL rows count from the bottom
+}
+
+void Canvas::unclip() {
+  impl_->flush_draws();
+  glDisable(GL_SCISSOR_TEST);
 }
 
 void Canvas::flush() { impl_->flush_draws(); }

@@ -61,6 +61,12 @@ class Canvas {
   // An RGBA image stretched over the rectangle p0–p1 (linear filtering), tinted by `tint`.
   void image(const Image& img, Vec2 p0, Vec2 p1, Color tint = {1, 1, 1, 1});
 
+  // Everything drawn from now on is cut to the rectangle p0–p1 (px; the
+  // pixels it touches), until unclip() or clear(). For periodic boxes, whose
+  // disks are drawn with their images across the edges.
+  void clip(Vec2 p0, Vec2 p1);
+  void unclip();
+
   // Issues all pending draw calls.
   void flush();
   // flush() + GlContext::read_pixels().

@@ -90,6 +90,8 @@ struct HopperView::Impl {
   }
 
   Vec2 screen(Vec2 w) const { return {ox + s * w.x, oy - s * std::min(w.y, scene.height)}; }
+  // Without the clamp at the lid: for periodic images, which lie past an edge by design.
+  Vec2 screen_image(Vec2 w) const { return {ox + s * w.x, oy - s * w.y}; }
 
   void draw_container() {
     const Color wall{0.15f, 0.15f, 0.15f, 1};
@@ -138,13 +140,41 @@ struct HopperView::Impl {
     }
   }
 
+  // The periodic images (shifts by ±W, ±H) a shape reaching `reach` past
+  // an edge also needs drawn; {0, 0} first. A closed direction has none.
+  std::vector<Vec2> images(Vec2 p, double reach) const {
+    std::vector<Vec2> out{{0, 0}};
+    const double w = scene.width, h = scene.height;
+    double sx = 0, sy = 0;
+    if (scene.periodic_x) sx = p.x < reach ? w : (p.x > w - reach ? -w : 0);
+    if (scene.periodic_y) sy = p.y < reach ? h : (p.y > h - reach ? -h : 0);
+    if (sx != 0) out.push_back({sx, 0});
+    if (sy != 0) out.push_back({0, sy});
+    if (sx != 0 && sy != 0) out.push_back({sx, sy});
+    return out;
+  }
+  Vec2 min_image(Vec2 d) const {
+    if (scene.periodic_x) d.x -= scene.width * std::round(d.x / scene.width);
+    if (scene.periodic_y) d.y -= scene.height * std::round(d.y / scene.height);
+    return d;
+  }
+  bool periodic() const { return scene.periodic_x || scene.periodic_y; }
+
   void draw_chains(const HopperFrame& f) {
     const Color c{0.05f, 0.05f, 0.05f, 0.85f};
     for (const ChainLink& l : f.chains) {
       if (l.i >= f.position.size() || l.j >= f.position.size()) continue;
       // Width grows with the pair's collision count, up to a third of a small-disk diameter.
       const double w = s * (0.06 + 0.27 * std::min(1.0, l.weight / style.chain_max_weight));
-      canvas.line(screen(f.position[l.i]), screen(f.position[l.j]), std::max(1.0, w), c);
+      // Across a periodic edge the pair touches through the edge: draw the
+      // short link from each disk towards the other's near image (clipped).
+      const Vec2 a = f.position[l.i], b = f.position[l.j], d = min_image(b - a);
+      if (!periodic() || norm2(d - (b - a)) == 0) {
+        canvas.line(screen(a), screen(b), std::max(1.0, w), c);
+      } else {
+        canvas.line(screen(a), screen_image(a + d), std::max(1.0, w), c);
+        canvas.line(screen(b), screen_image(b - d), std::max(1.0, w), c);
+      }
     }
   }
 
@@ -176,12 +206,19 @@ struct HopperView::Impl {
     draw_container();
     const std::size_t n = std::min({f.position.size(), f.radius.size(), f.disk_value.size()});
     const double edge = std::max(0.8, 0.07 * s);
+    // A periodic box shows each disk whole: the part past an edge comes
+    // back at the other side, and nothing is drawn outside the box.
+    if (periodic()) canvas.clip(screen({0, scene.height}), screen({scene.width, 0}));
     for (std::size_t i = 0; i < n; ++i) {
       const double t = (f.disk_value[i] - style.disk_lo) / (style.disk_hi - style.disk_lo);
-      canvas.circle_with_edge(screen(f.position[i]), s * f.radius[i], edge, to_color((*disk_map)(t)));
+      const Color c = to_color((*disk_map)(t));
+      for (Vec2 shift : images(f.position[i], f.radius[i]))
+        canvas.circle_with_edge(shift.x == 0 && shift.y == 0 ? screen(f.position[i]) : screen_image(f.position[i] + shift),
+                                s * f.radius[i], edge, c);
     }
     if (style.overlay) draw_overlay(f);
     if (style.chains) draw_chains(f);
+    if (periodic()) canvas.unclip();
     const Color ink{0.1f, 0.1f, 0.1f, 1};
     if (!style.title.empty()) canvas.text(small, style.title, {text_x, title_y}, ink);
     canvas.text(big, fmt::format("t = {:.2f}", f.time), {text_x, time_y}, ink);

@@ -78,6 +78,32 @@ TEST(HopperView, OverlayTintsBySignAndChainsAreDrawn) {
   EXPECT_LT(pm[0] + pm[1] + pm[2], 150);
 }
 
+// A periodic box: a disk across the left edge shows its cut-off part at the
+// right edge, nothing is drawn outside the box, and a chain link between
+// disks touching through the edge stays short (it does not cross the box).
+TEST(HopperView, PeriodicImagesWrapAndAreClipped) {
+  GlContext gl(480, 640);
+  SceneDesc scene = small_hopper();
+  scene.periodic_x = true;
+  HopperView view(gl, scene, {.disk_lo = 0, .disk_hi = 1, .chains = true, .chain_max_weight = 1});
+  const std::vector<Vec2> pos = {{0.2, 20}, {9.6, 20}, {0.2, 10}};
+  const std::vector<double> radius = {0.6, 0.5, 0.6}, value = {1, 1, 1};
+  const std::vector<ChainLink> links = {{0, 1, 1.0}};
+  Image img;
+  view.render({.time = 1, .position = pos, .radius = radius, .disk_value = value, .chains = links}, img);
+  auto at = [&](Vec2 w) {
+    const Vec2 p = view.to_screen(w);
+    return img.at(static_cast<int>(p.x), static_cast<int>(p.y));
+  };
+  const Rgba8 disk = colormap("viridis").rgba8(1, 0, 1);
+  const Rgba8 image = at({9.85, 10});   // disk 2's part past x = 0, back at the right edge
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(image[c], disk[c], 2) << "channel " << c;
+  const Rgba8 outside = at({-0.25, 10});  // left of the box: white page, not disk
+  EXPECT_GT(outside[0] + outside[1] + outside[2], 3 * 245);
+  const Rgba8 middle = at({5, 20});  // the 0-1 link goes through the edge, not across the box
+  EXPECT_GT(middle[0] + middle[1] + middle[2], 3 * 200);
+}
+
 TEST(HopperView, BadStylesAreClearErrors) {
   GlContext gl(64, 64);
   const SceneDesc scene = small_hopper();
