@@ -38,6 +38,15 @@ class EventQueue {
   double top_time() const { return heap_[0].time; }
   std::uint32_t top_key() const { return heap_[0].key; }
   double time_of(std::uint32_t key) const { return heap_[pos_[key]].time; }
+  // The key of the root's earliest child: the next event after the top one
+  // unless what the top one schedules comes first (a prefetch hint).
+  std::uint32_t runner_up_key() const {
+    const std::uint32_t n = size();
+    if (n < 2) return top_key();
+    std::uint32_t best = 1;
+    for (std::uint32_t c = 2; c <= kArity && c < n; ++c) best = heap_[c].time < heap_[best].time ? c : best;
+    return heap_[best].key;
+  }
 
   // Sets the time of `key` (any direction).
   void update(std::uint32_t key, double time) {

@@ -104,6 +104,11 @@ constexpr double kGrazingSpeed = 1e-12;
 // lists but more frequent rebuilds: in `hopper bench` 0.1 is best for the dense
 // hopper (3.31e6 collisions/s), 0.3 for the gas (2.29e6); 0.25 is within 2% of both.
 constexpr double kBoxHalfWidth = 0.25;
+// From this many disks on (~11 MB of disk records, boxes and lists: the
+// L3 is 16 MB) the next event's data is prefetched a whole event ahead; in
+// the elastic gas +3-4 % at N = 7e4, +9 % at 1e5, +14 % at 2e5, neutral at
+// 1.6e4-4e4 and -2 to -4 % below, where everything is cached.
+constexpr std::uint32_t kPipelineFrom = 1u << 16;
 constexpr double kRebaseInterval = 1.0;  // longest s = t - t_ref between re-basings
 constexpr double kReinsertRetry = 0.01;  // time until a blocked re-insertion is retried
 constexpr int kReinsertAttempts = 100;
@@ -135,7 +140,15 @@ class SimulationImpl {
  public:
   explicit SimulationImpl(const SceneDesc& scene);
   RunStats run(double t_end, const Simulation::FrameSink& sink, const std::atomic<bool>* stop,
-               const Simulation::ProgressSink& progress);
+               const Simulation::ProgressSink& progress) {
+    // The event loop compiled twice, so that cached systems run a loop
+    // without the prefetch code at all (with it, the hopper was 1.5 % slower
+    // through code layout alone, the branch never taken).
+    return pipeline_prefetch_ ? run_loop<true>(t_end, sink, stop, progress) : run_loop<false>(t_end, sink, stop, progress);
+  }
+  template <bool kPipeline>
+  RunStats run_loop(double t_end, const Simulation::FrameSink& sink, const std::atomic<bool>* stop,
+                    const Simulation::ProgressSink& progress);
   double max_overlap() const;
   std::string describe_storm(const std::vector<StormEvent>& log) const;
   Diagnostics diagnostics() const;
@@ -259,6 +272,8 @@ class SimulationImpl {
   std::vector<Disk, AlignedAllocator<Disk>> disks_;
   EventQueue queue_;
   std::uint32_t tick_key_;
+  bool pipeline_prefetch_ = false;  // N >= kPipelineFrom
+  void prefetch_ahead(std::uint32_t key) const;
   CellGrid grid_;  // of neighbour-box centres (cells >= dmax + 2h: pairs that can meet are in 3 x 3 cells)
   std::vector<CellNeighbours> neighbours_;
   std::vector<NeighbourBox, AlignedAllocator<NeighbourBox>> boxes_;  // 64-byte aligned: a box never straddles two cache lines
@@ -396,6 +411,7 @@ SimulationImpl::SimulationImpl(const SceneDesc& scene)
   lists_ = NeighbourLists(n);
   relink_all();
   tick_key_ = static_cast<std::uint32_t>(n);
+  pipeline_prefetch_ = n >= kPipelineFrom;
   queue_.reset(static_cast<std::uint32_t>(n) + 1);
   for (std::uint32_t i = 0; i < n; ++i) predict(i);
 
@@ -641,6 +657,22 @@ void SimulationImpl::do_disk_disk(std::uint32_t i, std::uint32_t j) {
   predict(j);
 }
 
+// Beyond the L3 cache: the likely next event's record, box and list are
+// requested now, and the popped disk's partners' records (its list was
+// requested the same way during the previous event), so these misses overlap
+// with the work in between instead of queueing one by one. (Called out of
+// line, it lost the whole gain.)
+[[gnu::always_inline]] inline void SimulationImpl::prefetch_ahead(std::uint32_t key) const {
+  const std::uint32_t next = queue_.runner_up_key();
+  if (next < disks_.size()) {
+    __builtin_prefetch(&disks_[next]);
+    __builtin_prefetch(&boxes_[next]);
+    __builtin_prefetch(lists_.begin(next) - 1);
+  }
+  const std::uint32_t* list = lists_.begin(key);
+  for (std::uint32_t k = 0, c = lists_.count(key); k < c; ++k) __builtin_prefetch(&disks_[NeighbourLists::id(list[k])]);
+}
+
 void SimulationImpl::do_box_exit(std::uint32_t i) {
   ++box_exits_;
   rebuild(i);
@@ -830,8 +862,9 @@ void SimulationImpl::finish_frame() {
   for (int k = 0; k < 4; ++k) dg.stress[k] = whole_stress_[k] * whole;
 }
 
-RunStats SimulationImpl::run(double t_end, const Simulation::FrameSink& sink, const std::atomic<bool>* stop,
-                             const Simulation::ProgressSink& progress) {
+template <bool kPipeline>
+RunStats SimulationImpl::run_loop(double t_end, const Simulation::FrameSink& sink, const std::atomic<bool>* stop,
+                                  const Simulation::ProgressSink& progress) {
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
   auto last_progress = t0;
@@ -870,6 +903,7 @@ RunStats SimulationImpl::run(double t_end, const Simulation::FrameSink& sink, co
     // the event and the partner's counter are loaded (cache misses at large N).
     __builtin_prefetch(&boxes_[key]);
     __builtin_prefetch(lists_.begin(key) - 1);
+    if constexpr (kPipeline) prefetch_ahead(key);
     const Event ev = disks_[key].event;
     if (storm_left > 0) storm.push_back({key, ev.partner, ev.kind, ev.aux});
     switch (ev.kind) {

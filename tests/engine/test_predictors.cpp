@@ -237,6 +237,29 @@ TEST(EventQueue, PopOrderEqualsSortOrder) {
   }
 }
 
+// runner_up_key() names the second-earliest key (the engine prefetches its
+// data one event ahead): checked against sorting at every pop.
+TEST(EventQueue, RunnerUpIsTheSecondEarliest) {
+  Rng rng(13);
+  const std::uint32_t n = 3001;
+  EventQueue q(n);
+  std::vector<std::pair<double, std::uint32_t>> ev;
+  for (std::uint32_t k = 0; k < n; ++k) {
+    const double t = rng.uniform(0, 1);
+    q.update(k, t);
+    ev.push_back({t, k});
+  }
+  std::sort(ev.begin(), ev.end());
+  for (std::size_t m = 0; m + 1 < ev.size(); ++m) {
+    ASSERT_EQ(q.top_key(), ev[m].second);
+    ASSERT_EQ(q.runner_up_key(), ev[m + 1].second) << "at pop " << m;
+    q.update(ev[m].second, 2.0 + ev[m].first);  // "pop"
+  }
+  EventQueue one(1);
+  one.update(0, 1.0);
+  EXPECT_EQ(one.runner_up_key(), 0u);  // no second key: the top one
+}
+
 // A heap above EventQueue's prefetch threshold (2^14 keys) takes the
 // sift-down path with prefetches: it must still give sorted order, under
 // updates in both directions.
