@@ -208,7 +208,8 @@ class SceneReader {
       s.region_y0 = paper.region_y0 / paper.height * s.height;
       s.region_y1 = paper.region_y1 / paper.height * s.height;
     }
-    get_float("analysis.wall_margin", s.wall_margin);
+    // Likewise the default shear-layer margin (2 d) in a box too narrow for two of them.
+    if (!get_float("analysis.wall_margin", s.wall_margin) && 2 * s.wall_margin >= s.width) s.wall_margin = s.width / 4;
 
     validate(s);
     return s;

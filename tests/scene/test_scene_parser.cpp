@@ -110,7 +110,8 @@ wall_margin = 0
 // A box lower than 70 d cannot hold the paper's region [35, 70]: the default
 // follows the box (the same fractions of H) instead of refusing the scene;
 // a region the user writes is kept exactly, and a tall box keeps [35, 70].
-TEST(SceneParser, DefaultRegionFollowsALowBox) {
+// The same for the wall margin of a narrow box.
+TEST(SceneParser, DefaultRegionFollowsASmallBox) {
   SceneDesc low = parse_scene_text("version = 1\n[particles]\nn = 1\n[box]\nwidth = 5\nheight = 10\n"
                                    "[hopper]\nbase = \"closed\"\n", "x.toml");
   EXPECT_DOUBLE_EQ(low.region_y0, 35.0 / 76.5 * 10.0);
@@ -122,6 +123,13 @@ TEST(SceneParser, DefaultRegionFollowsALowBox) {
                                      "[analysis]\nregion_y = [1, 9]\n", "x.toml");
   EXPECT_DOUBLE_EQ(given.region_y0, 1.0);
   EXPECT_DOUBLE_EQ(given.region_y1, 9.0);
+  // Likewise the wall margin in a box narrower than two default margins; one the user writes is checked.
+  SceneDesc thin = parse_scene_text("version = 1\n[particles]\nn = 5\n[box]\nwidth = 3\nheight = 20\n"
+                                    "[hopper]\nbase = \"closed\"\n", "x.toml");
+  EXPECT_DOUBLE_EQ(thin.wall_margin, 0.75);
+  EXPECT_THROW(parse_scene_text("version = 1\n[particles]\nn = 5\n[box]\nwidth = 3\nheight = 20\n"
+                                "[hopper]\nbase = \"closed\"\n[analysis]\nwall_margin = 2\n", "x.toml"),
+               hopperflow::Error);
 }
 
 TEST(SceneParser, FractionsAreNormalised) {
