@@ -64,6 +64,20 @@ class NeighbourLists {
     words_[bi] = 0;
   }
 
+  // Calls f() while i's list holds only the entries for which keep(entry)
+  // is true (in their order), then restores the list exactly. Rare paths only: it copies the list.
+  template <class Keep, class F>
+  void with_only(std::uint32_t i, Keep&& keep, F&& f) {
+    const std::size_t bi = base(i);
+    const std::vector<std::uint32_t> saved(&words_[bi], &words_[bi] + 1 + words_[bi]);
+    std::uint32_t n = 0;
+    for (std::uint32_t k = 1; k < saved.size(); ++k)
+      if (keep(saved[k])) words_[bi + ++n] = saved[k];
+    words_[bi] = n;
+    f();
+    std::copy(saved.begin(), saved.end(), &words_[bi]);
+  }
+
   void clear() {
     for (std::size_t i = 0; i < disks_; ++i) words_[base(i)] = 0;
   }

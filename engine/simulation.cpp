@@ -239,6 +239,7 @@ class SimulationImpl {
   void predict_as(std::uint32_t i, std::uint32_t exclude);
   void schedule_tick();
   void do_disk_disk(std::uint32_t i, std::uint32_t j);
+  void predict_after_grazing(std::uint32_t i, std::uint32_t j);
   void do_box_exit(std::uint32_t i);
   // Centres i's neighbour box on its position now (wrapping a periodic
   // trajectory into the box), files it in the grid and links it with every
@@ -612,11 +613,12 @@ void SimulationImpl::do_disk_disk(std::uint32_t i, std::uint32_t j) {
   // >= 0 or at round-off level of the speeds — an impulse that small does not
   // change the velocities, so re-predicting plainly finds the same pair at
   // the same time again: an event storm at a frozen time (seen in a paper
-  // run: a corner disk on the floor against the wall). Leave j out of this
-  // one prediction; the pair is looked at again after either disk's next event.
+  // run: a corner disk on the floor against the wall). Leave j (and any other
+  // such contact, see predict_after_grazing) out of this one prediction; the
+  // pair is looked at again after either disk's next event.
   const double vn = dot(vb - va, n);
   if (!(-vn > kGrazingSpeed * (norm(va) + norm(vb)))) {
-    predict(i, j);
+    predict_after_grazing(i, j);
     return;
   }
   const PairImpulse p = collide_disks(va, vb, mass_of(a.r), mass_of(b.r), n, disk_law_);
@@ -671,6 +673,28 @@ void SimulationImpl::do_disk_disk(std::uint32_t i, std::uint32_t j) {
   }
   const std::uint32_t* list = lists_.begin(key);
   for (std::uint32_t k = 0, c = lists_.count(key); k < c; ++k) __builtin_prefetch(&disks_[NeighbourLists::id(list[k])]);
+}
+
+// do_disk_disk's round-off case: i is re-predicted without j and without
+// every other partner in contact whose normal approach now is at round-off
+// level too. Leaving out j alone is not enough: three disks moving together
+// after a perfectly inelastic (e = 0) collision passed the grazing event
+// round at a frozen time for ever, each re-prediction finding the other
+// contact. Out of line, so the prediction's scan loop is untouched.
+[[gnu::noinline]] void SimulationImpl::predict_after_grazing(std::uint32_t i, std::uint32_t j) {
+  const Disk& d = disks_[i];
+  const Vec2 pi = pos(d), vi = vel(d);
+  auto keep = [&](std::uint32_t e) {
+    const std::uint32_t k = NeighbourLists::id(e);
+    if (k == j) return true;  // left out through predict's `exclude`
+    const Disk& o = disks_[k];
+    const Vec2 dr = min_image(pos(o) - pi);
+    const double sigma = d.r + o.r;
+    if (norm2(dr) > sigma * sigma * (1 + 1e-9)) return true;  // not in contact
+    const Vec2 vk = vel(o);
+    return -dot(vk - vi, dr) / norm(dr) > kGrazingSpeed * (norm(vi) + norm(vk));  // a real approach
+  };
+  lists_.with_only(i, keep, [&] { predict(i, j); });
 }
 
 void SimulationImpl::do_box_exit(std::uint32_t i) {

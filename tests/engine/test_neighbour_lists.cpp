@@ -71,3 +71,20 @@ TEST(NeighbourLists, PeriodicFramesStayInsideTheBox) {
   EXPECT_LT(sim.max_overlap(), 1e-9);
   EXPECT_GT(sim.work().box_exits, 1000u);  // many box exits happened on the way
 }
+
+// with_only shows a filtered list for the duration of the call and then
+// restores the list exactly (entries, order, count).
+TEST(NeighbourLists, WithOnlyFiltersForTheCallAndRestores) {
+  NeighbourLists nl(6);
+  for (std::uint32_t j = 1; j < 6; ++j) nl.add_pair(0, j, NeighbourLists::code(0, 0));
+  const std::vector<std::uint32_t> before(nl.begin(0), nl.begin(0) + nl.count(0));
+  std::vector<std::uint32_t> seen;
+  nl.with_only(0, [](std::uint32_t e) { return NeighbourLists::id(e) % 2 == 1; },
+               [&] { seen.assign(nl.begin(0), nl.begin(0) + nl.count(0)); });
+  ASSERT_EQ(seen.size(), 3u);  // 1, 3, 5 in their order
+  EXPECT_EQ(NeighbourLists::id(seen[0]), 1u);
+  EXPECT_EQ(NeighbourLists::id(seen[1]), 3u);
+  EXPECT_EQ(NeighbourLists::id(seen[2]), 5u);
+  EXPECT_EQ(std::vector<std::uint32_t>(nl.begin(0), nl.begin(0) + nl.count(0)), before);
+  EXPECT_EQ(nl.count(2), 1u);  // the partners' lists are untouched
+}

@@ -425,3 +425,26 @@ void expect_round_off_pair_does_not_freeze_time(bool receding_in_recheck) {
 
 TEST(Simulation, PairRecedingInTheRecheckDoesNotFreezeTime) { expect_round_off_pair_does_not_freeze_time(true); }
 TEST(Simulation, PairApproachingOnlyByRoundOffDoesNotFreezeTime) { expect_round_off_pair_does_not_freeze_time(false); }
+
+// Regression: with perfectly inelastic disks (e = 0) a pile from the lattice
+// froze at t = 9e-8 — three disks moving together, each pair touching and
+// "approaching" only by round-off, passed grazing events round at a frozen
+// time until the watchdog stopped the run. Such contacts are no collisions.
+TEST(Simulation, PerfectlyInelasticPileDoesNotFreezeTime) {
+  SceneDesc s;
+  s.n = 300;
+  s.width = 12;
+  s.height = 36;
+  s.opening = 4;
+  s.reflect_probability = 0;
+  s.restitution = 0;
+  s.wall_normal = 0;
+  s.duration = 0.5;
+  s.tau = 0.05;
+  Simulation sim(s);
+  const RunStats st = sim.run({});
+  EXPECT_FALSE(st.interrupted) << st.stop_reason;
+  EXPECT_GE(sim.time(), 0.5 - 1e-12);
+  EXPECT_GT(st.collisions, 10'000u);  // it moved on: the pile collapsing under gravity
+  EXPECT_LT(sim.max_overlap(), 1e-9);
+}
