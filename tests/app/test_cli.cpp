@@ -121,6 +121,20 @@ TEST_F(Cli, InfoSaysWhenNoDiskWasInTheRegion) {
   EXPECT_NE(text.output.find("no disk in the region"), std::string::npos) << text.output;
 }
 
+// u_cut = 0 with dissipation removes the guard against inelastic collapse:
+// run says so (and still runs); an elastic scene with u_cut = 0 gets no note.
+TEST_F(Cli, RunNotesInelasticCollapseRiskOfZeroUCut) {
+  fs::path scene = write_scene("tiny.toml", tiny_scene(0.5));
+  Result inelastic = sh(fmt::format("run {} -o {} -q --set collisions.u_cut=0", scene.string(), (dir_ / "a.h5").string()));
+  EXPECT_EQ(inelastic.status, 0) << inelastic.output;
+  EXPECT_NE(inelastic.output.find("collisions.u_cut = 0 with restitution < 1"), std::string::npos) << inelastic.output;
+  Result elastic = sh(fmt::format("run {} -o {} -q --set collisions.u_cut=0 --set collisions.restitution=1 "
+                                  "--set collisions.wall_normal=1",
+                                  scene.string(), (dir_ / "b.h5").string()));
+  EXPECT_EQ(elastic.status, 0) << elastic.output;
+  EXPECT_EQ(elastic.output.find("u_cut = 0"), std::string::npos) << elastic.output;
+}
+
 TEST_F(Cli, OverridesAreStoredAndSameSeedGivesSameData) {
   fs::path scene = write_scene("tiny.toml", tiny_scene(2.0));
   fs::path a = dir_ / "a.h5", b = dir_ / "b.h5";
