@@ -140,17 +140,22 @@ struct HopperView::Impl {
     }
   }
 
-  // The periodic images (shifts by ±W, ±H) a shape reaching `reach` past
-  // an edge also needs drawn; {0, 0} first. A closed direction has none.
-  std::vector<Vec2> images(Vec2 p, double reach) const {
-    std::vector<Vec2> out{{0, 0}};
+  // The periodic images (shifts by ±W, ±H, besides {0, 0}) a shape reaching
+  // `reach` past an edge also needs drawn. A closed direction has none.
+  // A fixed array: this runs for every disk of every frame.
+  struct Images {
+    Vec2 shift[3];
+    int n = 0;
+  };
+  Images images(Vec2 p, double reach) const {
+    Images out;
     const double w = scene.width, h = scene.height;
     double sx = 0, sy = 0;
     if (scene.periodic_x) sx = p.x < reach ? w : (p.x > w - reach ? -w : 0);
     if (scene.periodic_y) sy = p.y < reach ? h : (p.y > h - reach ? -h : 0);
-    if (sx != 0) out.push_back({sx, 0});
-    if (sy != 0) out.push_back({0, sy});
-    if (sx != 0 && sy != 0) out.push_back({sx, sy});
+    if (sx != 0) out.shift[out.n++] = {sx, 0};
+    if (sy != 0) out.shift[out.n++] = {0, sy};
+    if (sx != 0 && sy != 0) out.shift[out.n++] = {sx, sy};
     return out;
   }
   Vec2 min_image(Vec2 d) const {
@@ -212,9 +217,12 @@ struct HopperView::Impl {
     for (std::size_t i = 0; i < n; ++i) {
       const double t = (f.disk_value[i] - style.disk_lo) / (style.disk_hi - style.disk_lo);
       const Color c = to_color((*disk_map)(t));
-      for (Vec2 shift : images(f.position[i], f.radius[i]))
-        canvas.circle_with_edge(shift.x == 0 && shift.y == 0 ? screen(f.position[i]) : screen_image(f.position[i] + shift),
-                                s * f.radius[i], edge, c);
+      canvas.circle_with_edge(screen(f.position[i]), s * f.radius[i], edge, c);
+      if (periodic()) {
+        const Images im = images(f.position[i], f.radius[i]);
+        for (int k = 0; k < im.n; ++k)
+          canvas.circle_with_edge(screen_image(f.position[i] + im.shift[k]), s * f.radius[i], edge, c);
+      }
     }
     if (style.overlay) draw_overlay(f);
     if (style.chains) draw_chains(f);
