@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "app/commands.h"
 #include "core/error.h"
@@ -17,8 +18,7 @@ namespace {
 // region_y and x in [wall_margin, W - wall_margin]), weighted by the number
 // of disks in each box, over the frames from `first` on. Streams the fields.
 struct FlowVelocity {
-  double mean_vy = 0.0;
-  double disk_frames = 0.0;  // disks counted in the region, summed over the frames (0: no data)
+  std::optional<double> mean_vy;  // none when no disk ever was in the region
   std::int64_t first_frame = 0, frames = 0;
   bool after_discard = true;
 };
@@ -51,8 +51,7 @@ FlowVelocity mean_flow_velocity(const io::RunReader& run) {
         weight += count[i];
       }
   }
-  out.mean_vy = weight > 0 ? sum / weight : 0.0;
-  out.disk_frames = weight;
+  if (weight > 0) out.mean_vy = sum / weight;
   return out;
 }
 
@@ -97,7 +96,7 @@ nlohmann::json info_json(const io::RunReader& run) {
   j["events_per_second"] = st.wall_seconds > 0 ? static_cast<double>(st.events) / st.wall_seconds : 0.0;
   j["collisions_per_second"] = st.wall_seconds > 0 ? static_cast<double>(st.collisions) / st.wall_seconds : 0.0;
   // null when no disk ever was in the region (e.g. a pile below it): "no flow data", not v_y = 0.
-  j["mean_vy"] = flow.disk_frames > 0 ? nlohmann::json(flow.mean_vy) : nlohmann::json(nullptr);
+  j["mean_vy"] = flow.mean_vy ? nlohmann::json(*flow.mean_vy) : nlohmann::json(nullptr);
   j["mean_vy_frames"] = flow.frames;
   j["mean_vy_over"] = flow.after_discard ? "frames after discard" : "all frames (run shorter than discard)";
   return j;
