@@ -219,17 +219,24 @@ TEST(EventQueue, MatchesSortingWithInvalidation) {
   }
 }
 
-TEST(EventQueue, PopOrderEqualsSortOrder) {
-  Rng rng(9);
-  const std::uint32_t n = 1000;
-  EventQueue q(n);
+// Gives every key of q a uniform time in [0, 1); returns the (time, key)
+// pairs in sorted order, the order the queue must pop them in.
+static std::vector<std::pair<double, std::uint32_t>> fill_uniform(EventQueue& q, Rng& rng) {
   std::vector<std::pair<double, std::uint32_t>> ev;
-  for (std::uint32_t k = 0; k < n; ++k) {
+  for (std::uint32_t k = 0; k < q.size(); ++k) {
     const double t = rng.uniform(0, 1);
     q.update(k, t);
     ev.push_back({t, k});
   }
   std::sort(ev.begin(), ev.end());
+  return ev;
+}
+
+TEST(EventQueue, PopOrderEqualsSortOrder) {
+  Rng rng(9);
+  const std::uint32_t n = 1000;
+  EventQueue q(n);
+  const auto ev = fill_uniform(q, rng);
   for (const auto& [t, k] : ev) {
     ASSERT_EQ(q.top_time(), t);
     ASSERT_EQ(q.top_key(), k);
@@ -243,13 +250,7 @@ TEST(EventQueue, RunnerUpIsTheSecondEarliest) {
   Rng rng(13);
   const std::uint32_t n = 3001;
   EventQueue q(n);
-  std::vector<std::pair<double, std::uint32_t>> ev;
-  for (std::uint32_t k = 0; k < n; ++k) {
-    const double t = rng.uniform(0, 1);
-    q.update(k, t);
-    ev.push_back({t, k});
-  }
-  std::sort(ev.begin(), ev.end());
+  const auto ev = fill_uniform(q, rng);
   for (std::size_t m = 0; m + 1 < ev.size(); ++m) {
     ASSERT_EQ(q.top_key(), ev[m].second);
     ASSERT_EQ(q.runner_up_key(), ev[m + 1].second) << "at pop " << m;
