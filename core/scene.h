@@ -79,6 +79,7 @@ struct SceneDesc {
   std::uint64_t seed = 1;     // seed
   double max_wall_seconds = 0.0;  // max_wall_seconds: 0 = no limit (watchdog)
   double stop_when_clogged = 0.0;  // stop_when_clogged: end the run after this long without an exit; 0 = never
+  double neighbour_box = 0.25;  // neighbour_box: neighbour-box half-width in smallest diameters (speed only)
 
   // [output]
   std::int64_t trajectory_every = 4;  // trajectory_every: store positions/velocities every k frames

@@ -100,10 +100,13 @@ constexpr std::uint32_t kNoDisk = 0xFFFFFFFFu;
 // Normal relative speeds below this fraction of the disks' speeds are
 // round-off (doubles carry ~1e-16): treated as grazing, not as a collision.
 constexpr double kGrazingSpeed = 1e-12;
-// Neighbour-box half-width, in smallest diameters. Smaller boxes mean shorter
-// lists but more frequent rebuilds: in `hopper bench` 0.1 is best for the dense
-// hopper (3.31e6 collisions/s), 0.3 for the gas (2.29e6); 0.25 is within 2% of both.
-constexpr double kBoxHalfWidth = 0.25;
+// The neighbour-box half-width h is the scene's run.neighbour_box (in smallest
+// diameters, default 0.25). Smaller boxes mean shorter lists but more frequent
+// rebuilds, and the best width depends on the state: the dense hopper is
+// equally fast at 0.1-0.25 and 1-3 % slower at 0.3; the gas at phi = 0.70 is
+// 6 % faster at 0.3 for N = 1e5 (rebuilds miss the cache), but a 1e6-disk gas
+// at phi = 0.785 12 % slower. Box centres stay >= d_min - 2h apart, hence the bound.
+constexpr double kMaxBoxHalfWidth = 0.45;  // as the scene parser's
 // From this many disks on (~11 MB of disk records, boxes and lists: the
 // L3 is 16 MB) the next event's data is prefetched a whole event ahead; in
 // the elastic gas +3-4 % at N = 7e4, +9 % at 1e5, +14 % at 2e5, neutral at
@@ -346,7 +349,10 @@ SimulationImpl::SimulationImpl(const SceneDesc& scene)
   for (std::size_t i = 0; i < n; ++i) radius_[i] = 0.5 * s.species[species_[i]].diameter;
 
   if (n > NeighbourLists::kMaxDisks) throw Error(fmt::format("particles.n = {} is too large", n));
-  h_ = kBoxHalfWidth * dmin;
+  if (!(s.neighbour_box > 0 && s.neighbour_box <= kMaxBoxHalfWidth))
+    throw Error(fmt::format("run.neighbour_box = {} must be in (0, {}] smallest diameters", s.neighbour_box,
+                            kMaxBoxHalfWidth));
+  h_ = s.neighbour_box * dmin;
   reach_margin_ = 1e-9 * dmax;
   // Box centres are at least dmin - 2h apart (each disk is within h of its own).
   grid_ = CellGrid(width_, height_, dmax + 2.0 * h_ + 2.0 * reach_margin_, px_, py_, n, dmin - 2.0 * h_);

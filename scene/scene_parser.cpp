@@ -54,6 +54,7 @@ constexpr KeySpec kKeys[] = {
     {"run.seed", Kind::Int},
     {"run.max_wall_seconds", Kind::Float},
     {"run.stop_when_clogged", Kind::Float},
+    {"run.neighbour_box", Kind::Float},
     {"output.trajectory_every", Kind::Int},
     {"output.pairs_every", Kind::Int},
     {"fields.box", Kind::Float},
@@ -65,6 +66,9 @@ constexpr KeySpec kKeys[] = {
 // The largest area fraction a scene may ask for (random close packing of
 // bidisperse disks is ~0.84; the engine's lattice fill needs some slack too).
 constexpr double kMaxPacking = 0.85;
+// Neighbour boxes of half-width h keep box centres at least d_min - 2h apart;
+// near h = d_min / 2 the lists would hold the whole cell neighbourhood.
+constexpr double kMaxNeighbourBox = 0.45;
 
 std::string_view kind_name(Kind k) {
   switch (k) {
@@ -190,6 +194,7 @@ class SceneReader {
     s.seed = static_cast<std::uint64_t>(seed);
     get_float("run.max_wall_seconds", s.max_wall_seconds);
     get_float("run.stop_when_clogged", s.stop_when_clogged);
+    get_float("run.neighbour_box", s.neighbour_box);
 
     get_int("output.trajectory_every", s.trajectory_every);
     get_int("output.pairs_every", s.pairs_every);
@@ -389,6 +394,8 @@ class SceneReader {
     require(s.max_wall_seconds >= 0, "run.max_wall_seconds", fmt::format("= {} must be >= 0 (0 = no limit)", s.max_wall_seconds));
     require(s.stop_when_clogged >= 0, "run.stop_when_clogged",
             fmt::format("= {} must be >= 0 (0 = never stop a clogged hopper)", s.stop_when_clogged));
+    require(s.neighbour_box > 0 && s.neighbour_box <= kMaxNeighbourBox, "run.neighbour_box",
+            fmt::format("= {} must be in (0, {}] (smallest diameters)", s.neighbour_box, kMaxNeighbourBox));
 
     require(s.trajectory_every >= 1, "output.trajectory_every", fmt::format("= {} must be >= 1", s.trajectory_every));
     require(s.pairs_every >= 0, "output.pairs_every", fmt::format("= {} must be >= 0 (0 = never)", s.pairs_every));

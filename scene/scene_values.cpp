@@ -77,6 +77,7 @@ std::vector<KeyValue> scene_values(const SceneDesc& s) {
       {"run.seed", static_cast<I>(s.seed)},
       {"run.max_wall_seconds", s.max_wall_seconds},
       {"run.stop_when_clogged", s.stop_when_clogged},
+      {"run.neighbour_box", s.neighbour_box},
       {"output.trajectory_every", I{s.trajectory_every}},
       {"output.pairs_every", I{s.pairs_every}},
       {"fields.box", s.field_box},

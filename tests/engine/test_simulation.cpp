@@ -208,6 +208,44 @@ TEST(Simulation, DiskBouncesOffOpeningCornerByTheWallRule) {
   EXPECT_NEAR(after.position[0].y, 0.4 + v_out.y * dt - 0.5 * dt * dt, 1e-9);
 }
 
+// The neighbour-box half-width only trades list length against rebuilds: a
+// collision missed by too small or too large a box would move disks by O(1).
+// From the same start the trajectories agree to round-off growth (~1e-11
+// after 26 collisions per disk in the gas; the counts are the same).
+TEST(Simulation, NeighbourBoxSizeDoesNotChangeTrajectories) {
+  auto run = [](SceneDesc s, double box, Frame& mid, std::uint64_t& collisions) {
+    s.neighbour_box = box;
+    s.tau = s.duration / 2;
+    Simulation sim(s);
+    int k = 0;
+    sim.run([&](const Frame& f) {
+      if (k++ == 1) mid = f;  // positions at duration / 2
+    });
+    collisions = sim.diagnostics().collisions;
+  };
+  auto max_distance = [](const Frame& a, const Frame& b) {
+    double worst = 0;
+    for (std::size_t i = 0; i < a.position.size(); ++i) worst = std::max(worst, norm(a.position[i] - b.position[i]));
+    return worst;
+  };
+  for (const SceneDesc& scene : {elastic_gas(400, 0.70, 1.6), paper_hopper(0.8)}) {
+    Frame ref, other;
+    std::uint64_t ref_collisions = 0, collisions = 0;
+    run(scene, 0.1, ref, ref_collisions);
+    ASSERT_EQ(ref.index, 1);
+    for (double box : {0.25, 0.35, 0.45}) {
+      run(scene, box, other, collisions);
+      EXPECT_LT(max_distance(ref, other), 1e-9) << scene.name << ", neighbour_box " << box;
+      if (scene.restitution == 1.0) {  // inelastic counts differ at u_cut thresholds by round-off
+        EXPECT_EQ(collisions, ref_collisions) << "neighbour_box " << box;
+      }
+    }
+  }
+  SceneDesc bad = elastic_gas(100, 0.5, 1.0);
+  bad.neighbour_box = 0.5;
+  EXPECT_THROW(Simulation{bad}, Error);
+}
+
 TEST(Simulation, SameSeedGivesBitIdenticalFrames) {
   SceneDesc s = paper_hopper(1.5);
   Simulation a(s), b(s);

@@ -278,6 +278,10 @@ INSTANTIATE_TEST_SUITE_P(
         ErrorCase{"negative seed", "version = 1\n[run]\nseed = -1\n", "x.toml:3: run.seed = -1 must be >= 0"},
         ErrorCase{"negative clog stop", "version = 1\n[run]\nstop_when_clogged = -2\n",
                   "x.toml:3: run.stop_when_clogged = -2 must be >= 0 (0 = never stop a clogged hopper)"},
+        ErrorCase{"neighbour box too large", "version = 1\n[run]\nneighbour_box = 0.5\n",
+                  "x.toml:3: run.neighbour_box = 0.5 must be in (0, 0.45] (smallest diameters)"},
+        ErrorCase{"zero neighbour box", "version = 1\n[run]\nneighbour_box = 0\n",
+                  "x.toml:3: run.neighbour_box = 0 must be in (0, 0.45] (smallest diameters)"},
         ErrorCase{"wall margin too wide", "version = 1\n[analysis]\nwall_margin = 10\n",
                   "x.toml:3: analysis.wall_margin = 10 must be >= 0 and leave part of box.width = 20 (default) (2 "
                   "margins < width)"}),
