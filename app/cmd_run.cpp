@@ -120,10 +120,12 @@ void run_command(const RunOptions& opt) {
   // model's guard against inelastic collapse: say so before a run that may crawl.
   if (scene.u_cut == 0 && (scene.restitution < 1 || scene.wall_normal < 1))
     fmt::print(stderr,
-               "hopper run: note: {}: collisions.u_cut = 0 with restitution < 1 lets a dense pile collapse "
+               "hopper run: note: {}: collisions.u_cut = 0 with {} < 1 lets a dense pile collapse "
                "inelastically (ever more collisions per time unit: the run may crawl); the model's cutoff is "
                "u_cut > 0 (paper: 1e-3)\n",
-               opt.scene_path);
+               opt.scene_path,
+               scene.restitution < 1 ? fmt::format("collisions.restitution = {}", scene.restitution)
+                                     : fmt::format("collisions.wall_normal = {}", scene.wall_normal));
   std::filesystem::path out(opt.output);
   // The engine's own checks (disks that do not fit, a periodic box too narrow
   // for its cell grid) are scene errors too: say which file they come from.

@@ -127,7 +127,15 @@ TEST_F(Cli, RunNotesInelasticCollapseRiskOfZeroUCut) {
   fs::path scene = write_scene("tiny.toml", tiny_scene(0.5));
   Result inelastic = sh(fmt::format("run {} -o {} -q --set collisions.u_cut=0", scene.string(), (dir_ / "a.h5").string()));
   EXPECT_EQ(inelastic.status, 0) << inelastic.output;
-  EXPECT_NE(inelastic.output.find("collisions.u_cut = 0 with restitution < 1"), std::string::npos) << inelastic.output;
+  EXPECT_NE(inelastic.output.find("collisions.u_cut = 0 with collisions.restitution = 0.8 < 1"), std::string::npos)
+      << inelastic.output;
+  // Dissipation at the walls only: the note names that key.
+  Result walls = sh(fmt::format("run {} -o {} -q --set collisions.u_cut=0 --set collisions.restitution=1 "
+                                "--set collisions.wall_normal=0.5",
+                                scene.string(), (dir_ / "w.h5").string()));
+  EXPECT_EQ(walls.status, 0) << walls.output;
+  EXPECT_NE(walls.output.find("collisions.u_cut = 0 with collisions.wall_normal = 0.5 < 1"), std::string::npos)
+      << walls.output;
   Result elastic = sh(fmt::format("run {} -o {} -q --set collisions.u_cut=0 --set collisions.restitution=1 "
                                   "--set collisions.wall_normal=1",
                                   scene.string(), (dir_ / "b.h5").string()));
