@@ -175,6 +175,7 @@ void add_bench_command(CLI::App& app) {
   struct Options {
     bool json = false, quick = false;
     int repeats = 0;
+    double neighbour_box = 0;  // 0: each scene's own
     std::vector<std::string> only;
   };
   auto opt = std::make_shared<Options>();
@@ -182,11 +183,16 @@ void add_bench_command(CLI::App& app) {
   cmd->add_flag("--quick", opt->quick, "Short smoke version (short warm-up, few collisions, 2 repeats)");
   cmd->add_option("--repeats", opt->repeats, "Repeats per scene (default 5, --quick 2)")->check(CLI::Range(1, 100));
   cmd->add_option("--scene", opt->only, "Only these scenes (paper_hopper, gas_1000, gas_100000)");
+  cmd->add_option("--neighbour-box", opt->neighbour_box,
+                  "Neighbour-box half-width h for every scene, in smallest diameters (the scene key "
+                  "run.neighbour_box; default 0.25): shorter lists against more rebuilds")
+      ->check(CLI::Range(0.01, 0.45));
   cmd->callback([opt] {
     const int repeats = opt->repeats > 0 ? opt->repeats : (opt->quick ? 2 : 5);
     std::vector<BenchResult> results;
-    for (const BenchScene& b : scenes(opt->quick)) {
+    for (BenchScene b : scenes(opt->quick)) {
       if (!opt->only.empty() && std::find(opt->only.begin(), opt->only.end(), b.name) == opt->only.end()) continue;
+      if (opt->neighbour_box > 0) b.scene.neighbour_box = opt->neighbour_box;
       if (!opt->json) fmt::print(stderr, "bench {}: {} ...\n", b.name, b.description);
       results.push_back(run_bench(b, repeats, !opt->json));
     }
@@ -202,6 +208,7 @@ void add_bench_command(CLI::App& app) {
         s["name"] = r.bench.name;
         s["description"] = r.bench.description;
         s["particles"] = r.bench.scene.n;
+        s["neighbour_box"] = r.bench.scene.neighbour_box;
         s["collisions_per_second"] = r.median;
         s["repeats"] = r.rates;
         s["collisions_per_wall_second"] = r.wall_median;
@@ -230,8 +237,9 @@ void add_bench_command(CLI::App& app) {
     }
     fmt::print("work per collision (last repeat):");
     for (const BenchResult& r : results)
-      fmt::print("  {}: {:.2f} scans, {:.2f} stale, {:.2f} box exits;", r.bench.name, r.predictions_per_collision,
-                 r.stale_per_collision, r.box_exits_per_collision);
+      fmt::print("  {}: {:.2f} scans, {:.2f} stale, {:.2f} box exits (h = {:g});", r.bench.name,
+                 r.predictions_per_collision, r.stale_per_collision, r.box_exits_per_collision,
+                 r.bench.scene.neighbour_box);
     fmt::print("\n");
     const std::string thp = huge_page_mode();
     fmt::print("transparent huge pages: {}{}\n", thp.empty() ? "unknown" : thp,

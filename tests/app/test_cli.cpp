@@ -121,6 +121,27 @@ TEST_F(Cli, InfoSaysWhenNoDiskWasInTheRegion) {
   EXPECT_NE(text.output.find("no disk in the region"), std::string::npos) << text.output;
 }
 
+// bench --json: the contract (a collisions_per_second per scene) and
+// work counters that obey the event loop's bookkeeping — every collision
+// re-predicts both disks, so at least 2 scans and 1 event per collision.
+TEST_F(Cli, BenchJsonReportsRatesAndWorkPerCollision) {
+  Result bench = sh("bench --quick --scene gas_1000 --repeats 1 --neighbour-box 0.3 --json");
+  ASSERT_EQ(bench.status, 0) << bench.output;
+  const auto j = nlohmann::json::parse(bench.output);
+  ASSERT_EQ(j["scenes"].size(), 1u);
+  const auto& gas = j["scenes"][0];
+  EXPECT_EQ(gas["name"], "gas_1000");
+  EXPECT_EQ(gas["particles"].get<int>(), 1000);
+  EXPECT_EQ(gas["neighbour_box"].get<double>(), 0.3);
+  EXPECT_GT(gas["collisions_per_second"].get<double>(), 0);
+  EXPECT_GE(gas["predictions_per_collision"].get<double>(), 2.0);
+  EXPECT_GE(gas["events_per_collision"].get<double>(), 1.0);
+  EXPECT_LT(gas["engine_bytes_per_disk"].get<double>(), 1024);  // the memory bound
+  Result bad = sh("bench --quick --scene gas_1000 --neighbour-box 0.6");
+  EXPECT_NE(bad.status, 0);
+  EXPECT_NE(bad.output.find("--neighbour-box"), std::string::npos) << bad.output;
+}
+
 // u_cut = 0 with dissipation removes the guard against inelastic collapse:
 // run says so (and still runs); an elastic scene with u_cut = 0 gets no note.
 TEST_F(Cli, RunNotesInelasticCollapseRiskOfZeroUCut) {
