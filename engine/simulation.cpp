@@ -104,7 +104,7 @@ constexpr double kGrazingSpeed = 1e-12;
 // diameters, default 0.25). Smaller boxes mean shorter lists but more frequent
 // rebuilds, and the best width depends on the state: the dense hopper is
 // equally fast at 0.1-0.25 and 1-3 % slower at 0.3; the gas at phi = 0.70 is
-// 6 % faster at 0.3 for N = 1e5 (rebuilds miss the cache), but a 1e6-disk gas
+// 2-6 % faster at 0.3 for N = 1e5 (rebuilds miss the cache), but a 1e6-disk gas
 // at phi = 0.785 12 % slower. Box centres stay >= d_min - 2h apart, hence the bound.
 constexpr double kMaxBoxHalfWidth = 0.45;  // as the scene parser's
 // From this many disks on (~11 MB of disk records, boxes and lists: the
