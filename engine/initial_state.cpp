@@ -18,8 +18,11 @@ std::string describe(const SceneDesc& s) {
     if (!d.empty()) d += '/';
     d += fmt::format("{:g}", sp.diameter);
   }
-  return fmt::format("{} disks of diameter {} do not fit in the {:g} x {:g} box", s.n, d, s.width,
-                     s.height);
+  if (s.fill_height > 0 && s.fill_height < s.height)  // the fill region is the limit, not the box
+    return fmt::format("{} disks of diameter {} do not fit below init.fill_height = {:g} (the {:g} x {:g} bottom of "
+                       "the {:g} x {:g} box)",
+                       s.n, d, s.fill_height, s.width, s.fill_height, s.width, s.height);
+  return fmt::format("{} disks of diameter {} do not fit in the {:g} x {:g} box", s.n, d, s.width, s.height);
 }
 
 template <class T>

@@ -322,7 +322,17 @@ TEST(Simulation, PaperSystemFitsAndTooManyDisksThrow) {
     Simulation sim(s);
     FAIL() << "expected an Error";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("do not fit"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("do not fit in the 20 x 76.5 box"), std::string::npos) << e.what();
+  }
+  // With a fill height the message names that key and the region it leaves.
+  s.n = 300;
+  s.fill_height = 10;
+  try {
+    Simulation sim(s);
+    FAIL() << "expected an Error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("do not fit below init.fill_height = 10 (the 20 x 10 bottom"), std::string::npos)
+        << e.what();
   }
 }
 
