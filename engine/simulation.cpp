@@ -360,11 +360,13 @@ SimulationImpl::SimulationImpl(const SceneDesc& scene)
   // of duplicate images.
   const double min_periodic = 3.0 * (dmax + 2.0 * h_ + 2.0 * reach_margin_);
   if (px_ && grid_.nx() < 3)
-    throw Error(fmt::format("box.width = {:g}: a periodic box must be at least 3 x (largest diameter + {:g}) = {:g} wide",
-                            width_, 2.0 * h_, min_periodic));
+    throw Error(fmt::format("box.width = {:g}: a periodic box must be at least 3 x (largest diameter + {:g}) = {:g} wide "
+                            "(the {:g} is twice run.neighbour_box = {:g} smallest diameters)",
+                            width_, 2.0 * h_, min_periodic, 2.0 * h_, s.neighbour_box));
   if (py_ && grid_.ny() < 3)
-    throw Error(fmt::format("box.height = {:g}: a periodic box must be at least 3 x (largest diameter + {:g}) = {:g} high",
-                            height_, 2.0 * h_, min_periodic));
+    throw Error(fmt::format("box.height = {:g}: a periodic box must be at least 3 x (largest diameter + {:g}) = {:g} high "
+                            "(the {:g} is twice run.neighbour_box = {:g} smallest diameters)",
+                            height_, 2.0 * h_, min_periodic, 2.0 * h_, s.neighbour_box));
   shift_x_[0] = -width_, shift_x_[1] = 0.0, shift_x_[2] = width_;
   shift_y_[0] = -height_, shift_y_[1] = 0.0, shift_y_[2] = height_;
   for (int sx = -1; sx <= 1; ++sx)

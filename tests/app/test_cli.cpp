@@ -254,7 +254,12 @@ TEST_F(Cli, SceneAndFileErrorsAreClear) {
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.output.find(narrow.string() + ": box.width = 3.5: a periodic box must be at least"), std::string::npos)
       << r.output;
+  EXPECT_NE(r.output.find("twice run.neighbour_box = 0.25"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir_ / "n.h5.part"));
+  // ... and the remedy it points to works: 3 x (1 + 2 x 0.05) = 3.3 <= 3.5.
+  r = sh(fmt::format("run {} -o {} -q --set particles.diameters=[1.0] --set run.neighbour_box=0.05 --set run.duration=1",
+                     narrow.string(), (dir_ / "n.h5").string()));
+  EXPECT_EQ(r.status, 0) << r.output;
 
   fs::path text = write_scene("notes.h5", "hello");
   r = sh(fmt::format("info {}", text.string()));
