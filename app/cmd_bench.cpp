@@ -186,7 +186,7 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("--neighbour-box", opt->neighbour_box,
                   "Neighbour-box half-width h for every scene, in smallest diameters (the scene key "
                   "run.neighbour_box; default 0.25): shorter lists against more rebuilds")
-      ->check(CLI::Range(0.01, 0.45));
+      ->check(CLI::Range(0.01, kMaxNeighbourBox));
   cmd->callback([opt] {
     const int repeats = opt->repeats > 0 ? opt->repeats : (opt->quick ? 2 : 5);
     std::vector<BenchResult> results;

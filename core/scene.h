@@ -102,6 +102,11 @@ struct SceneDesc {
   bool has_outlet() const { return base == BaseKind::Hopper && opening > 0 && !periodic_y; }
 };
 
+// Largest run.neighbour_box: boxes of half-width h keep box centres at least
+// d_min - 2h apart, and near h = d_min / 2 a list would hold the whole 3 x 3
+// cell neighbourhood (the parser, the engine and `hopper bench` share it).
+inline constexpr double kMaxNeighbourBox = 0.45;
+
 // Mass of a disk of diameter d under `scene`: mass_density * d^2.
 inline double disk_mass(const SceneDesc& scene, double d) { return scene.mass_density * d * d; }
 

@@ -105,8 +105,7 @@ constexpr double kGrazingSpeed = 1e-12;
 // rebuilds, and the best width depends on the state: the dense hopper is
 // equally fast at 0.1-0.25 and 1-3 % slower at 0.3; the gas at phi = 0.70 is
 // 2-6 % faster at 0.3 for N = 1e5 (rebuilds miss the cache), but a 1e6-disk gas
-// at phi = 0.785 12 % slower. Box centres stay >= d_min - 2h apart, hence the bound.
-constexpr double kMaxBoxHalfWidth = 0.45;  // as the scene parser's
+// at phi = 0.785 12 % slower. (kMaxNeighbourBox in core/scene.h bounds it.)
 // From this many disks on (~11 MB of disk records, boxes and lists: the
 // L3 is 16 MB) the next event's data is prefetched a whole event ahead; in
 // the elastic gas +3-4 % at N = 7e4, +9 % at 1e5, +14 % at 2e5, neutral at
@@ -349,9 +348,9 @@ SimulationImpl::SimulationImpl(const SceneDesc& scene)
   for (std::size_t i = 0; i < n; ++i) radius_[i] = 0.5 * s.species[species_[i]].diameter;
 
   if (n > NeighbourLists::kMaxDisks) throw Error(fmt::format("particles.n = {} is too large", n));
-  if (!(s.neighbour_box > 0 && s.neighbour_box <= kMaxBoxHalfWidth))
+  if (!(s.neighbour_box > 0 && s.neighbour_box <= kMaxNeighbourBox))
     throw Error(fmt::format("run.neighbour_box = {} must be in (0, {}] smallest diameters", s.neighbour_box,
-                            kMaxBoxHalfWidth));
+                            kMaxNeighbourBox));
   h_ = s.neighbour_box * dmin;
   reach_margin_ = 1e-9 * dmax;
   // Box centres are at least dmin - 2h apart (each disk is within h of its own).

@@ -66,9 +66,6 @@ constexpr KeySpec kKeys[] = {
 // The largest area fraction a scene may ask for (random close packing of
 // bidisperse disks is ~0.84; the engine's lattice fill needs some slack too).
 constexpr double kMaxPacking = 0.85;
-// Neighbour boxes of half-width h keep box centres at least d_min - 2h apart;
-// near h = d_min / 2 the lists would hold the whole cell neighbourhood.
-constexpr double kMaxNeighbourBox = 0.45;
 
 std::string_view kind_name(Kind k) {
   switch (k) {
