@@ -5,6 +5,7 @@
 // (the key is given in the comment as [table].key) with its unit.
 //
 // Units: small-disk diameter 1, small-disk mass 1, g = 1, time sqrt(d/g).
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -106,6 +107,14 @@ struct SceneDesc {
 // d_min - 2h apart, and near h = d_min / 2 a list would hold the whole 3 x 3
 // cell neighbourhood (the parser, the engine and `hopper bench` share it).
 inline constexpr double kMaxNeighbourBox = 0.45;
+
+// The nearest periodic image of a separation d in the scene's box (d itself
+// along a walled direction).
+inline Vec2 min_image(const SceneDesc& scene, Vec2 d) {
+  if (scene.periodic_x) d.x -= scene.width * std::round(d.x / scene.width);
+  if (scene.periodic_y) d.y -= scene.height * std::round(d.y / scene.height);
+  return d;
+}
 
 // Mass of a disk of diameter d under `scene`: mass_density * d^2.
 inline double disk_mass(const SceneDesc& scene, double d) { return scene.mass_density * d * d; }

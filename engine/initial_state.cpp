@@ -108,11 +108,9 @@ std::vector<Vec2> random_positions(const SceneDesc& s, const std::vector<double>
           const int cc = cy * grid.nx() + cx;
           for (std::uint32_t k = 0; k < grid.count(cc) && free; ++k) {
             const std::uint32_t j = grid.begin(cc)[k];
-            double dx = pos[j].x - x, dy = pos[j].y - y;
-            if (s.periodic_x) dx -= s.width * std::round(dx / s.width);
-            if (s.periodic_y) dy -= s.height * std::round(dy / s.height);
+            const Vec2 d = min_image(s, pos[j] - Vec2{x, y});
             const double sig = r + radius[j];
-            if (dx * dx + dy * dy <= sig * sig * (1 + 1e-9)) free = false;
+            if (norm2(d) <= sig * sig * (1 + 1e-9)) free = false;
           }
         }
       if (free) {

@@ -158,11 +158,6 @@ struct HopperView::Impl {
     if (sx != 0 && sy != 0) out.shift[out.n++] = {sx, sy};
     return out;
   }
-  Vec2 min_image(Vec2 d) const {
-    if (scene.periodic_x) d.x -= scene.width * std::round(d.x / scene.width);
-    if (scene.periodic_y) d.y -= scene.height * std::round(d.y / scene.height);
-    return d;
-  }
   bool periodic() const { return scene.periodic_x || scene.periodic_y; }
 
   void draw_chains(const HopperFrame& f) {
@@ -173,7 +168,7 @@ struct HopperView::Impl {
       const double w = s * (0.06 + 0.27 * std::min(1.0, l.weight / style.chain_max_weight));
       // Across a periodic edge the pair touches through the edge: draw the
       // short link from each disk towards the other's near image (clipped).
-      const Vec2 a = f.position[l.i], b = f.position[l.j], d = min_image(b - a);
+      const Vec2 a = f.position[l.i], b = f.position[l.j], d = min_image(scene, b - a);
       if (!periodic() || norm2(d - (b - a)) == 0) {
         canvas.line(screen(a), screen(b), std::max(1.0, w), c);
       } else {
