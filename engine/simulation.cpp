@@ -100,12 +100,6 @@ constexpr std::uint32_t kNoDisk = 0xFFFFFFFFu;
 // Normal relative speeds below this fraction of the disks' speeds are
 // round-off (doubles carry ~1e-16): treated as grazing, not as a collision.
 constexpr double kGrazingSpeed = 1e-12;
-// The neighbour-box half-width h is the scene's run.neighbour_box (in smallest
-// diameters, default 0.25). Smaller boxes mean shorter lists but more frequent
-// rebuilds, and the best width depends on the state: the dense hopper is
-// equally fast at 0.1-0.25 and 1-3 % slower at 0.3; the gas at phi = 0.70 is
-// 2-6 % faster at 0.3 for N = 1e5 (rebuilds miss the cache), but a 1e6-disk gas
-// at phi = 0.785 12 % slower. (kMaxNeighbourBox in core/scene.h bounds it.)
 // From this many disks on (~11 MB of disk records, boxes and lists: the
 // L3 is 16 MB) the next event's data is prefetched a whole event ahead; in
 // the elastic gas +3-4 % at N = 7e4, +9 % at 1e5, +14 % at 2e5, neutral at
@@ -168,6 +162,12 @@ class SimulationImpl {
   // A disk's mass from its radius: disk_mass (mass ∝ d^2) with d = 2 r, the
   // very operations of the scene's definition, so the same double.
   double mass_of(double r) const { return disk_mass(scene_, 2.0 * r); }
+  // Adds an active disk's kinetic and potential (gravity) energy at position p, velocity v.
+  void add_energies(const Disk& d, Vec2 p, Vec2 v, double& ke, double& pe) const {
+    const double m = mass_of(d.r);
+    ke += 0.5 * m * norm2(v);
+    pe -= m * (gx_ * p.x + gy_ * p.y);
+  }
 
   // --- geometry helpers
   // Position and velocity of an active disk now.
@@ -348,6 +348,12 @@ SimulationImpl::SimulationImpl(const SceneDesc& scene)
   for (std::size_t i = 0; i < n; ++i) radius_[i] = 0.5 * s.species[species_[i]].diameter;
 
   if (n > NeighbourLists::kMaxDisks) throw Error(fmt::format("particles.n = {} is too large", n));
+  // The neighbour-box half-width h, from run.neighbour_box (smallest
+  // diameters, default 0.25). Smaller boxes mean shorter lists but more
+  // frequent rebuilds, and the best width depends on the state: the dense
+  // hopper is equally fast at 0.1-0.25 and 1-3 % slower at 0.3; the gas at
+  // phi = 0.70 is 2-6 % faster at 0.3 for N = 1e5 (rebuilds miss the cache),
+  // but a 1e6-disk gas at phi = 0.785 12 % slower.
   if (!(s.neighbour_box > 0 && s.neighbour_box <= kMaxNeighbourBox))
     throw Error(fmt::format("run.neighbour_box = {} must be in (0, {}] smallest diameters", s.neighbour_box,
                             kMaxNeighbourBox));
@@ -358,14 +364,13 @@ SimulationImpl::SimulationImpl(const SceneDesc& scene)
   // Three cells along a periodic direction keep the 3 x 3 neighbourhood free
   // of duplicate images.
   const double min_periodic = 3.0 * (dmax + 2.0 * h_ + 2.0 * reach_margin_);
-  if (px_ && grid_.nx() < 3)
-    throw Error(fmt::format("box.width = {:g}: a periodic box must be at least 3 x (largest diameter + {:g}) = {:g} wide "
-                            "(the {:g} is twice run.neighbour_box = {:g} smallest diameters)",
-                            width_, 2.0 * h_, min_periodic, 2.0 * h_, s.neighbour_box));
-  if (py_ && grid_.ny() < 3)
-    throw Error(fmt::format("box.height = {:g}: a periodic box must be at least 3 x (largest diameter + {:g}) = {:g} high "
-                            "(the {:g} is twice run.neighbour_box = {:g} smallest diameters)",
-                            height_, 2.0 * h_, min_periodic, 2.0 * h_, s.neighbour_box));
+  auto too_small = [&](const char* key, double length, const char* extent) {
+    return Error(fmt::format("{} = {:g}: a periodic box must be at least 3 x (largest diameter + {:g}) = {:g} {} "
+                             "(the {:g} is twice run.neighbour_box = {:g} smallest diameters)",
+                             key, length, 2.0 * h_, min_periodic, extent, 2.0 * h_, s.neighbour_box));
+  };
+  if (px_ && grid_.nx() < 3) throw too_small("box.width", width_, "wide");
+  if (py_ && grid_.ny() < 3) throw too_small("box.height", height_, "high");
   shift_x_[0] = -width_, shift_x_[1] = 0.0, shift_x_[2] = width_;
   shift_y_[0] = -height_, shift_y_[1] = 0.0, shift_y_[2] = height_;
   for (int sx = -1; sx <= 1; ++sx)
@@ -843,9 +848,7 @@ void SimulationImpl::start_window() {
       f.vx[box] += v.x;
       f.vy[box] += v.y;
       f.phi[box] += M_PI * d.r * d.r;
-      const double m = mass_of(d.r);
-      ke += 0.5 * m * norm2(v);
-      pe -= m * (gx_ * p.x + gy_ * p.y);
+      add_energies(d, p, v, ke, pe);
     }
     frame_.position[i] = {wrap_x(p.x), wrap_y(p.y)};  // a periodic trajectory may run up to h past the edge
     frame_.velocity[i] = v;
@@ -1084,10 +1087,7 @@ Diagnostics SimulationImpl::diagnostics() const {
   Diagnostics dg;
   for (const Disk& d : disks_) {
     if (d.cell < 0) continue;
-    const Vec2 p = pos(d), v = vel(d);
-    const double m = mass_of(d.r);
-    dg.kinetic_energy += 0.5 * m * norm2(v);
-    dg.potential_energy -= m * (gx_ * p.x + gy_ * p.y);
+    add_energies(d, pos(d), vel(d), dg.kinetic_energy, dg.potential_energy);
   }
   fill_counters(dg);
   return dg;
