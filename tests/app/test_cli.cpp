@@ -146,20 +146,19 @@ TEST_F(Cli, BenchJsonReportsRatesAndWorkPerCollision) {
 // run says so (and still runs); an elastic scene with u_cut = 0 gets no note.
 TEST_F(Cli, RunNotesInelasticCollapseRiskOfZeroUCut) {
   fs::path scene = write_scene("tiny.toml", tiny_scene(0.5));
-  Result inelastic = sh(fmt::format("run {} -o {} -q --set collisions.u_cut=0", scene.string(), (dir_ / "a.h5").string()));
+  auto run_without_cutoff = [&](const std::string& sets, const std::string& out) {
+    return sh(fmt::format("run {} -o {} -q --set collisions.u_cut=0 {}", scene.string(), (dir_ / out).string(), sets));
+  };
+  Result inelastic = run_without_cutoff("", "a.h5");
   EXPECT_EQ(inelastic.status, 0) << inelastic.output;
   EXPECT_NE(inelastic.output.find("collisions.u_cut = 0 with collisions.restitution = 0.8 < 1"), std::string::npos)
       << inelastic.output;
   // Dissipation at the walls only: the note names that key.
-  Result walls = sh(fmt::format("run {} -o {} -q --set collisions.u_cut=0 --set collisions.restitution=1 "
-                                "--set collisions.wall_normal=0.5",
-                                scene.string(), (dir_ / "w.h5").string()));
+  Result walls = run_without_cutoff("--set collisions.restitution=1 --set collisions.wall_normal=0.5", "w.h5");
   EXPECT_EQ(walls.status, 0) << walls.output;
   EXPECT_NE(walls.output.find("collisions.u_cut = 0 with collisions.wall_normal = 0.5 < 1"), std::string::npos)
       << walls.output;
-  Result elastic = sh(fmt::format("run {} -o {} -q --set collisions.u_cut=0 --set collisions.restitution=1 "
-                                  "--set collisions.wall_normal=1",
-                                  scene.string(), (dir_ / "b.h5").string()));
+  Result elastic = run_without_cutoff("--set collisions.restitution=1 --set collisions.wall_normal=1", "b.h5");
   EXPECT_EQ(elastic.status, 0) << elastic.output;
   EXPECT_EQ(elastic.output.find("u_cut = 0"), std::string::npos) << elastic.output;
 }
