@@ -10,7 +10,11 @@
 //      event time, the collision rule applied, counters bumped, and only those disks
 //      re-predicted (one scheduled event per disk: its earliest). The only
 //      disk–disk candidates are a disk's neighbour list
-//      (engine/neighbour_lists.h); leaving its neighbour box rebuilds that list;
+//      (engine/neighbour_lists.h); leaving its neighbour box rebuilds that list.
+//      A contact later than the partner's own scheduled event is not
+//      scheduled: the partner's event, whatever it is, ends in a re-prediction
+//      of the partner, which scans the pair then (lists are symmetric);
+//      scheduling it now would only make a stale event;
 //   4. a frame tick closes the window [t, t + tau]: the Frame is filled and
 //      handed to the sink, and the snapshot for the next window is taken.
 // Time: trajectories are stored relative to a reference time t_ref that is
@@ -26,6 +30,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <emmintrin.h>
 
 #include "core/error.h"
 #include "core/funnel.h"
@@ -45,7 +50,8 @@ namespace {
 
 enum class Kind : std::uint8_t { None, Disk, BoxExit, Wall, Corner, Outlet, Reinsert };
 
-// A disk's scheduled event (its earliest); the time is in the EventQueue.
+// A disk's scheduled event (its earliest); the time is in the EventQueue and
+// in Disk::time.
 struct Event {
   std::uint32_t partner = 0;
   std::uint32_t partner_counter = 0;
@@ -54,10 +60,12 @@ struct Event {
 };
 
 // Hot per-disk state: one 64-byte cache line, which also holds the disk's
-// scheduled event, so popping an event and starting on it read one line
-// (paper hopper and gas N = 1000 +2-3 %; the mass is computed from the
-// radius, not stored). The free-flight trajectory is stored as
-// position and velocity extrapolated to the common reference time t_ref:
+// scheduled event and its time, so popping an event and starting on it read
+// one line (paper hopper and gas N = 1000 +2-3 %; the mass is computed from
+// the radius, not stored), and a partner's prediction reads the time from the
+// line it loads anyway (the grid cell lives in NeighbourBox to make room).
+// The free-flight trajectory is stored as position and velocity extrapolated
+// to the common reference time t_ref:
 //   r(t) = (x, y) + (vx, vy) s + g s^2 / 2,   v(t) = (vx, vy) + g s,   s = t - t_ref,
 // so a disk–disk prediction needs no per-partner time and gravity cancels
 // exactly. t_ref is moved up to "now" at every frame tick (re-basing), so s
@@ -67,8 +75,8 @@ struct Event {
 struct alignas(64) Disk {
   double x, y, vx, vy;
   double r;               // the mass is mass_of(r), computed, not stored
+  double time;            // when the scheduled event happens (the EventQueue's time for this disk)
   std::uint32_t counter;  // bumped whenever the trajectory jumps (collision, re-insertion)
-  std::int32_t cell;      // grid cell of the neighbour-box centre; -1 while waiting for re-insertion
   Event event;            // the disk's scheduled event
 };
 static_assert(sizeof(Disk) == 64);
@@ -80,6 +88,7 @@ static_assert(sizeof(Disk) == 64);
 struct NeighbourBox {
   double cx, cy;
   double r;  // the disk's radius, copied here so a list rebuild reads one record per candidate
+  std::int32_t cell;  // grid cell of the box centre; -1 while waiting for re-insertion
   std::uint8_t near;
 };
 static_assert(sizeof(NeighbourBox) == 32);
@@ -101,6 +110,10 @@ struct CellNeighbours {
 static_assert(sizeof(CellNeighbours) <= 64);
 
 constexpr std::uint32_t kNoDisk = 0xFFFFFFFFu;
+
+// max(x, 0) as one maxsd: std::max compiled to a data-dependent branch here.
+inline double positive_part(double x) { return _mm_cvtsd_f64(_mm_max_sd(_mm_set_sd(x), _mm_setzero_pd())); }
+
 // Normal relative speeds below this fraction of the disks' speeds are
 // round-off (doubles carry ~1e-16): treated as grazing, not as a collision.
 constexpr double kGrazingSpeed = 1e-12;
@@ -166,6 +179,13 @@ class SimulationImpl {
   // A disk's mass from its radius: disk_mass (mass ∝ d^2) with d = 2 r, the
   // very operations of the scene's definition, so the same double.
   double mass_of(double r) const { return disk_mass(scene_, 2.0 * r); }
+  bool waiting(std::size_t i) const { return boxes_[i].cell < 0; }  // removed at the outlet, not yet re-inserted
+  // A disk's event time goes into the queue and into its record, where a
+  // partner's prediction reads it without another cache line.
+  void schedule(std::uint32_t i, double t) {
+    disks_[i].time = t;
+    queue_.update(i, t);
+  }
   // Adds an active disk's kinetic and potential (gravity) energy at position p, velocity v.
   void add_energies(const Disk& d, Vec2 p, Vec2 v, double& ke, double& pe) const {
     const double m = mass_of(d.r);
@@ -249,10 +269,16 @@ class SimulationImpl {
   void do_box_exit(std::uint32_t i);
   // Centres i's neighbour box on its position now (wrapping a periodic
   // trajectory into the box), files it in the grid and links it with every
-  // disk whose box is within reach (both lists).
+  // disk whose box is within reach (both lists; NeighbourLists::relink
+  // leaves the partners that stay alone).
   void rebuild(std::uint32_t i);
   void place_box(std::uint32_t i);
-  void link(std::uint32_t i, bool only_higher_ids);
+  // Calls pair(j, code) for every disk j whose box comes within reach of i's.
+  template <class Pair>
+  void for_each_box_neighbour(std::uint32_t i, bool only_higher_ids, Pair&& pair);
+  void link(std::uint32_t i, bool only_higher_ids) {
+    for_each_box_neighbour(i, only_higher_ids, [&](std::uint32_t j, std::uint32_t c) { lists_.add_pair(i, j, c); });
+  }
   void relink_all();  // every box placed afresh, every list built from scratch
   void do_wall(std::uint32_t i, std::uint8_t wall);
   void do_corner(std::uint32_t i, std::uint8_t corner);
@@ -287,6 +313,7 @@ class SimulationImpl {
   std::vector<CellNeighbours> neighbours_;
   std::vector<NeighbourBox, AlignedAllocator<NeighbourBox>> boxes_;  // 64-byte aligned: a box never straddles two cache lines
   NeighbourLists lists_;
+  std::vector<std::uint32_t> fresh_;  // rebuild's new list, reused
   double shift_x_[3], shift_y_[3];  // image shift of -1, 0, +1 periods
   double image_x_[9], image_y_[9];  // image shift by NeighbourLists::code
   Rng rng_;
@@ -430,9 +457,9 @@ SimulationImpl::SimulationImpl(const SceneDesc& scene)
     d.vy = init.velocity[i].y;
     d.r = radius_[i];
     d.counter = 0;
-    d.cell = -1;
+    d.time = kNever;
   }
-  boxes_.assign(n, NeighbourBox{0, 0, 0, 0});
+  boxes_.assign(n, NeighbourBox{0, 0, 0, -1, 0});
   for (std::size_t i = 0; i < n; ++i) boxes_[i].r = radius_[i];
   lists_ = NeighbourLists(n);
   relink_all();
@@ -517,7 +544,7 @@ void SimulationImpl::predict_as(std::uint32_t i, std::uint32_t exclude) {
   // Equal accelerations cancel: relative motion is a straight line, computed
   // from the reference-time trajectories without any gravity term.
   // Locals so the compiler need not reload members after every store.
-  const double s = s_, dr_i = d.r, dvx_i = d.vx, dvy_i = d.vy;
+  const double s = s_, now = now_, dr_i = d.r, dvx_i = d.vx, dvy_i = d.vy;
   const double rx = d.x + d.vx * s, ry = d.y + d.vy * s;
   const Disk* disks = disks_.data();
   const std::uint32_t* list = lists_.begin(i);
@@ -533,12 +560,19 @@ void SimulationImpl::predict_as(std::uint32_t i, std::uint32_t exclude) {
     const double b = drx * dvx + dry * dvy;
     const double sigma = dr_i + o.r;
     const double c2 = drx * drx + dry * dry - sigma * sigma;
+    // A contact after the partner's own next event is left to the partner:
+    // every event ends in a re-prediction of its disk (or takes the disk out
+    // of all lists), which scans this pair again (lists are symmetric), so
+    // scheduling it here would only make a stale event. Stale pops per
+    // collision 0.29 -> 0.12 in the gas, 0.06 -> 0.02 in the hopper; the
+    // tighter bound also prunes more candidates before the square root.
+    const double bound = std::min(best, o.time - now);
     // Skip receding pairs and (the contact time being at least c2 / (-2 b))
-    // pairs that cannot beat the best event so far. One combined test: it
+    // pairs that cannot beat the bound. One combined test: it
     // is "skip" for most candidates, so the branch predicts well.
-    if ((b >= 0.0) | (c2 > best * (-2.0 * b)) | (j == exclude)) continue;
+    if ((b >= 0.0) | (c2 > bound * (-2.0 * b)) | (j == exclude)) continue;
     const double t = disk_disk_time({drx, dry}, {dvx, dvy}, sigma);
-    if (t < best) {
+    if (t < bound) {
       best = t;
       ev.kind = Kind::Disk;
       ev.partner = j;
@@ -555,7 +589,7 @@ void SimulationImpl::predict_as(std::uint32_t i, std::uint32_t exclude) {
   }
 
   disks_[i].event = ev;
-  queue_.update(i, best < kNever ? now_ + best : kNever);
+  schedule(i, best < kNever ? now_ + best : kNever);
 }
 
 void SimulationImpl::place_box(std::uint32_t i) {
@@ -597,22 +631,23 @@ void SimulationImpl::place_box(std::uint32_t i) {
   if (hopper_)
     for (int c = 0; c < 2; ++c) {
       const Vec2 rel = min_image(p - corner_[c]);
-      const double gx = std::max(std::abs(rel.x) - h_, 0.0), gy = std::max(std::abs(rel.y) - h_, 0.0);
+      const double gx = positive_part(std::abs(rel.x) - h_), gy = positive_part(std::abs(rel.y) - h_);
       if (gx * gx + gy * gy <= reach * reach) near |= c == 0 ? kNearCorner0 : kNearCorner1;
     }
   box.near = near;
   const int cell = grid_.cell_of(p.x, p.y);
-  if (cell != d.cell) {
-    if (d.cell >= 0) grid_.remove(i, d.cell);
+  if (cell != box.cell) {
+    if (box.cell >= 0) grid_.remove(i, box.cell);
     grid_.insert(i, cell);
-    d.cell = cell;
+    box.cell = cell;
   }
 }
 
-void SimulationImpl::link(std::uint32_t i, bool only_higher_ids) {
+template <class Pair>
+void SimulationImpl::for_each_box_neighbour(std::uint32_t i, bool only_higher_ids, Pair&& pair) {
   const NeighbourBox& bi = boxes_[i];
   const double ri = disks_[i].r;
-  const CellNeighbours& nb = neighbours_[disks_[i].cell];
+  const CellNeighbours& nb = neighbours_[bi.cell];
   for (int q = 0; q < nb.n; ++q) {
     const int c = nb.cell[q];
     const double ox = shift_x_[nb.sx[q] + 1] - bi.cx, oy = shift_y_[nb.sy[q] + 1] - bi.cy;
@@ -622,10 +657,10 @@ void SimulationImpl::link(std::uint32_t i, bool only_higher_ids) {
       if (j == i || (only_higher_ids && j < i)) continue;
       const NeighbourBox& bj = boxes_[j];
       // Closest approach of the two boxes (each disk may be anywhere in its own).
-      const double gx = std::max(std::abs(bj.cx + ox) - 2.0 * h_, 0.0);
-      const double gy = std::max(std::abs(bj.cy + oy) - 2.0 * h_, 0.0);
+      const double gx = positive_part(std::abs(bj.cx + ox) - 2.0 * h_);
+      const double gy = positive_part(std::abs(bj.cy + oy) - 2.0 * h_);
       const double reach = ri + bj.r + reach_margin_;
-      if (gx * gx + gy * gy <= reach * reach) lists_.add_pair(i, j, NeighbourLists::code(nb.sx[q], nb.sy[q]));
+      if (gx * gx + gy * gy <= reach * reach) pair(j, NeighbourLists::code(nb.sx[q], nb.sy[q]));
     }
   }
 }
@@ -638,9 +673,20 @@ void SimulationImpl::relink_all() {
 }
 
 void SimulationImpl::rebuild(std::uint32_t i) {
-  lists_.unlink(i);
+  const double x0 = disks_[i].x, y0 = disks_[i].y;
   place_box(i);
-  link(i, false);
+  if (disks_[i].x != x0 || disks_[i].y != y0) {  // moved by a period: every image code changes
+    lists_.unlink(i);
+    link(i, false);
+    return;
+  }
+  fresh_.clear();
+  for_each_box_neighbour(i, false,
+                         [&](std::uint32_t j, std::uint32_t c) { fresh_.push_back(NeighbourLists::entry(j, c)); });
+  lists_.relink(i, fresh_.data(), static_cast<std::uint32_t>(fresh_.size()));
+#ifndef NDEBUG
+  if (!lists_.symmetric_at(i)) throw Error(fmt::format("engine: neighbour lists of disk {} not symmetric after a rebuild", i));
+#endif
 }
 
 void SimulationImpl::do_disk_disk(std::uint32_t i, std::uint32_t j) {
@@ -813,8 +859,8 @@ void SimulationImpl::do_outlet(std::uint32_t i) {
   }
   ++exits_;
   lists_.unlink(i);
-  grid_.remove(i, d.cell);
-  d.cell = -1;
+  grid_.remove(i, boxes_[i].cell);
+  boxes_[i].cell = -1;
   d.x = p.x;  // parked: plain position and exit velocity
   d.y = p.y;
   d.vx = v.x;
@@ -846,12 +892,13 @@ void SimulationImpl::try_reinsert(std::uint32_t i) {
   }
   // No room now: keep the disk pending and retry shortly (a disk is never lost).
   d.event = Event{0, 0, Kind::Reinsert, 0};
-  queue_.update(i, now_ + kReinsertRetry);
+  schedule(i, now_ + kReinsertRetry);
 }
 
 void SimulationImpl::rebase() {
-  for (Disk& d : disks_) {
-    if (d.cell < 0) continue;
+  for (std::size_t i = 0; i < disks_.size(); ++i) {
+    Disk& d = disks_[i];
+    if (waiting(i)) continue;
     const Vec2 p = pos(d), v = vel(d);
     d.x = p.x;
     d.y = p.y;
@@ -877,7 +924,7 @@ void SimulationImpl::start_window() {
   for (std::size_t i = 0; i < n; ++i) {
     const Disk& d = disks_[i];
     Vec2 p, v;
-    if (d.cell < 0) {  // waiting for re-insertion: parked, at rest, not in any field
+    if (waiting(i)) {  // waiting for re-insertion: parked, at rest, not in any field
       p = {d.x, d.y};
       v = {0, 0};
     } else {
@@ -994,7 +1041,7 @@ RunStats SimulationImpl::run_loop(double t_end, const Simulation::FrameSink& sin
       case Kind::Corner: do_corner(key, ev.aux); break;
       case Kind::Outlet: do_outlet(key); break;
       case Kind::Reinsert: try_reinsert(key); break;
-      case Kind::None: queue_.update(key, kNever); continue;
+      case Kind::None: schedule(key, kNever); continue;
     }
     ++events_done_;
 #ifndef NDEBUG
@@ -1074,8 +1121,9 @@ std::string SimulationImpl::describe_storm(const std::vector<StormEvent>& log) c
   std::string out;
   for (std::size_t k = 0; k < tally.size() && k < 4; ++k) {
     const auto& e = tally[k].e;
-    const Disk& d = disks_[e.key < disks_.size() ? e.key : 0];
-    const Vec2 p = d.cell >= 0 ? pos(d) : Vec2{d.x, d.y}, v = d.cell >= 0 ? vel(d) : Vec2{d.vx, d.vy};
+    const std::size_t i = e.key < disks_.size() ? e.key : 0;
+    const Disk& d = disks_[i];
+    const Vec2 p = !waiting(i) ? pos(d) : Vec2{d.x, d.y}, v = !waiting(i) ? vel(d) : Vec2{d.vx, d.vy};
     out += fmt::format("{}disk {} at ({:.9g}, {:.9g}) v = ({:.3g}, {:.3g}) r = {:g}: {} ", k ? "; " : "", e.key, p.x,
                        p.y, v.x, v.y, d.r, kind_name(e.kind));
     if (e.kind == Kind::Disk) out += fmt::format("with disk {} ", e.partner);
@@ -1090,9 +1138,9 @@ double SimulationImpl::max_overlap() const {
   const std::size_t n = disks_.size();
   for (std::size_t i = 0; i < n; ++i) {
     const Disk& d = disks_[i];
-    if (d.cell < 0) continue;
+    if (waiting(i)) continue;
     const Vec2 pi = pos(d);
-    for_each_neighbour(d.cell, [&](std::uint32_t j, const Disk& o, Vec2 shift) {
+    for_each_neighbour(boxes_[i].cell, [&](std::uint32_t j, const Disk& o, Vec2 shift) {
       if (j > i) worst = std::max(worst, d.r + o.r - norm(pos(o) + shift - pi));
     });
     // Walls and corners.
@@ -1125,8 +1173,9 @@ void SimulationImpl::set_state(const std::vector<Vec2>& position, const std::vec
 
 Diagnostics SimulationImpl::diagnostics() const {
   Diagnostics dg;
-  for (const Disk& d : disks_) {
-    if (d.cell < 0) continue;
+  for (std::size_t i = 0; i < disks_.size(); ++i) {
+    const Disk& d = disks_[i];
+    if (waiting(i)) continue;
     add_energies(d, pos(d), vel(d), dg.kinetic_energy, dg.potential_energy);
   }
   fill_counters(dg);

@@ -1,13 +1,15 @@
-// NeighbourLists against a plain set-of-pairs model under random links and
-// unlinks (with growth past the initial capacity), and the engine's use of
+// NeighbourLists against a plain set-of-pairs model under random links,
+// unlinks and incremental rebuilds (with growth past the initial capacity), and the engine's use of
 // them: periodic frames stay inside the box although trajectories may run
 // up to a box half-width past the edge between rebuilds.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 #include <random>
 #include <set>
 #include <utility>
+#include <vector>
 
 #include "engine/neighbour_lists.h"
 #include "engine/simulation.h"
@@ -16,17 +18,46 @@
 using namespace hopperflow;
 using namespace hopperflow::engine;
 
-TEST(NeighbourLists, SymmetricWithOppositeImagesUnderRandomLinksAndUnlinks) {
+TEST(NeighbourLists, SymmetricWithOppositeImagesUnderRandomLinksUnlinksAndRelinks) {
   const std::uint32_t n = 40;
   NeighbourLists nl(n, 2);  // tiny blocks (one entry each): forces several growths
   std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> model;  // (i, j) -> image code of j seen from i
   std::mt19937 rng(5);
+  int relinks = 0;
   for (int step = 0; step < 20000; ++step) {
     const std::uint32_t i = rng() % n;
-    if (rng() % 3 == 0) {
-      nl.unlink(i);
+    const std::uint32_t op = rng() % 4;
+    auto forget = [&] {
       for (auto it = model.begin(); it != model.end();)
         it = (it->first.first == i || it->first.second == i) ? model.erase(it) : std::next(it);
+    };
+    if (op == 0) {
+      nl.unlink(i);
+      forget();
+    } else if (op == 1) {
+      // A rebuild: i's list replaced by a new one that keeps some partners
+      // (some with the same image, some with another) and adds others.
+      std::vector<std::uint32_t> fresh;
+      std::set<std::uint32_t> chosen;
+      for (std::uint32_t k = 0; k < nl.count(i); ++k) {
+        const std::uint32_t e = nl.begin(i)[k];
+        const std::uint32_t roll = rng() % 3;
+        if (roll == 0) continue;  // departs
+        chosen.insert(NeighbourLists::id(e));
+        fresh.push_back(roll == 1 ? e : NeighbourLists::entry(NeighbourLists::id(e), rng() % 9));
+      }
+      for (int extra = rng() % 4; extra > 0; --extra) {
+        const std::uint32_t j = rng() % n;
+        if (j != i && chosen.insert(j).second) fresh.push_back(NeighbourLists::entry(j, rng() % 9));
+      }
+      std::shuffle(fresh.begin(), fresh.end(), rng);
+      nl.relink(i, fresh.data(), static_cast<std::uint32_t>(fresh.size()));
+      forget();
+      for (const std::uint32_t e : fresh) {
+        model[{i, NeighbourLists::id(e)}] = NeighbourLists::image(e);
+        model[{NeighbourLists::id(e), i}] = 8u - NeighbourLists::image(e);
+      }
+      ++relinks;
     } else {
       const std::uint32_t j = rng() % n;
       if (j == i || model.count({i, j})) continue;
@@ -50,6 +81,7 @@ TEST(NeighbourLists, SymmetricWithOppositeImagesUnderRandomLinksAndUnlinks) {
   }
   EXPECT_EQ(entries, model.size());
   EXPECT_GT(entries, 2u * n);  // the lists really grew past the initial capacity
+  EXPECT_GT(relinks, 4000);
 }
 
 TEST(NeighbourLists, PeriodicFramesStayInsideTheBox) {
