@@ -673,13 +673,9 @@ void SimulationImpl::relink_all() {
 }
 
 void SimulationImpl::rebuild(std::uint32_t i) {
-  const double x0 = disks_[i].x, y0 = disks_[i].y;
   place_box(i);
-  if (disks_[i].x != x0 || disks_[i].y != y0) {  // moved by a period: every image code changes
-    lists_.unlink(i);
-    link(i, false);
-    return;
-  }
+  // A disk moved by a period gets new image codes for all its partners;
+  // relink treats those entries as departed and new.
   fresh_.clear();
   for_each_box_neighbour(i, false,
                          [&](std::uint32_t j, std::uint32_t c) { fresh_.push_back(NeighbourLists::entry(j, c)); });
@@ -1123,7 +1119,7 @@ std::string SimulationImpl::describe_storm(const std::vector<StormEvent>& log) c
     const auto& e = tally[k].e;
     const std::size_t i = e.key < disks_.size() ? e.key : 0;
     const Disk& d = disks_[i];
-    const Vec2 p = !waiting(i) ? pos(d) : Vec2{d.x, d.y}, v = !waiting(i) ? vel(d) : Vec2{d.vx, d.vy};
+    const Vec2 p = waiting(i) ? Vec2{d.x, d.y} : pos(d), v = waiting(i) ? Vec2{d.vx, d.vy} : vel(d);
     out += fmt::format("{}disk {} at ({:.9g}, {:.9g}) v = ({:.3g}, {:.3g}) r = {:g}: {} ", k ? "; " : "", e.key, p.x,
                        p.y, v.x, v.y, d.r, kind_name(e.kind));
     if (e.kind == Kind::Disk) out += fmt::format("with disk {} ", e.partner);
