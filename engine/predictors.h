@@ -5,6 +5,8 @@
 //   - a contact is predicted only while approaching (never for a receding pair);
 //   - a pair already touching or overlapping by round-off and approaching
 //     collides now (t = 0), so round-off can never let disks pass through.
+#include <emmintrin.h>
+
 #include <limits>
 
 #include "core/vec2.h"
@@ -27,6 +29,23 @@ inline double first_downward_crossing(double h0, double v, double a);
 inline double linear_crossing(double h0, double v) {
   if (v >= 0.0) return kNever;
   return h0 <= 0.0 ? 0.0 : h0 / -v;
+}
+
+// When a point moving at speed v leaves an interval, given its gaps to the
+// two ends (lo_gap = x - lo, hi_gap = hi - x): linear_crossing(lo_gap, v)
+// or linear_crossing(hi_gap, -v), whichever end v points to, the very same
+// double, but without a branch (the sign of v is data-random, and a sign
+// branch mispredicts half the time).
+//
+//   interval_exit_time(1.0, 3.0, 0.5)   // -> 6.0 (leaves at the upper end)
+inline double interval_exit_time(double lo_gap, double hi_gap, double v) {
+  const __m128d vv = _mm_set_sd(v), zero = _mm_setzero_pd();
+  const __m128d down = _mm_cmplt_sd(vv, zero);  // all ones if v < 0
+  const __m128d gap = _mm_or_pd(_mm_and_pd(down, _mm_set_sd(lo_gap)), _mm_andnot_pd(down, _mm_set_sd(hi_gap)));
+  const __m128d speed = _mm_andnot_pd(_mm_set_sd(-0.0), vv);  // |v|
+  const __m128d t = _mm_div_sd(_mm_max_sd(gap, zero), speed);   // a gap <= 0 (round-off) gives 0
+  const __m128d moving = _mm_cmpneq_sd(vv, zero);
+  return _mm_cvtsd_f64(_mm_or_pd(_mm_and_pd(moving, t), _mm_andnot_pd(moving, _mm_set_sd(kNever))));
 }
 
 inline double first_downward_crossing(double h0, double v, double a) {

@@ -273,12 +273,9 @@ class SimulationImpl {
   // leaves the partners that stay alone).
   void rebuild(std::uint32_t i);
   void place_box(std::uint32_t i);
-  // Calls pair(j, code) for every disk j whose box comes within reach of i's.
-  template <class Pair>
-  void for_each_box_neighbour(std::uint32_t i, bool only_higher_ids, Pair&& pair);
-  void link(std::uint32_t i, bool only_higher_ids) {
-    for_each_box_neighbour(i, only_higher_ids, [&](std::uint32_t j, std::uint32_t c) { lists_.add_pair(i, j, c); });
-  }
+  // Every disk whose box comes within reach of i's, as list entries
+  // (NeighbourLists::entry) in fresh_[0, n); returns n.
+  std::uint32_t collect_box_neighbours(std::uint32_t i);
   void relink_all();  // every box placed afresh, every list built from scratch
   void do_wall(std::uint32_t i, std::uint8_t wall);
   void do_corner(std::uint32_t i, std::uint8_t corner);
@@ -503,10 +500,13 @@ void SimulationImpl::predict_as(std::uint32_t i, std::uint32_t exclude) {
     consider(first_downward_crossing(p.y - (box.cy - h_), v.y, gy_), Kind::BoxExit, kYLo);
     consider(first_downward_crossing((box.cy + h_) - p.y, -v.y, -gy_), Kind::BoxExit, kYHi);
   } else {
-    consider(linear_crossing(p.x - (box.cx - h_), v.x), Kind::BoxExit, kXLo);
-    consider(linear_crossing((box.cx + h_) - p.x, -v.x), Kind::BoxExit, kXHi);
-    consider(linear_crossing(p.y - (box.cy - h_), v.y), Kind::BoxExit, kYLo);
-    consider(linear_crossing((box.cy + h_) - p.y, -v.y), Kind::BoxExit, kYHi);
+    // Branch-free: which side comes first is data-random.
+    const double tx = interval_exit_time(p.x - (box.cx - h_), (box.cx + h_) - p.x, v.x);
+    const double ty = interval_exit_time(p.y - (box.cy - h_), (box.cy + h_) - p.y, v.y);
+    const bool y_first = ty < tx;  // a tie goes to x, as consider() in this order would
+    best = y_first ? ty : tx;
+    ev.aux = y_first ? (v.y < 0.0 ? kYLo : kYHi) : (v.x < 0.0 ? kXLo : kXHi);
+    ev.kind = best < kNever ? Kind::BoxExit : Kind::None;
   }
 
   // Walls, floor, outlet and lid: only those a disk inside its box can reach.
@@ -643,43 +643,54 @@ void SimulationImpl::place_box(std::uint32_t i) {
   }
 }
 
-template <class Pair>
-void SimulationImpl::for_each_box_neighbour(std::uint32_t i, bool only_higher_ids, Pair&& pair) {
+std::uint32_t SimulationImpl::collect_box_neighbours(std::uint32_t i) {
   const NeighbourBox& bi = boxes_[i];
   const double ri = disks_[i].r;
   const CellNeighbours& nb = neighbours_[bi.cell];
+  std::uint32_t n = 0;
   for (int q = 0; q < nb.n; ++q) {
     const int c = nb.cell[q];
+    const std::uint32_t members_n = grid_.count(c);
+    if (n + members_n > fresh_.size()) fresh_.resize(2 * (n + members_n));
+    std::uint32_t* out = fresh_.data();
     const double ox = shift_x_[nb.sx[q] + 1] - bi.cx, oy = shift_y_[nb.sy[q] + 1] - bi.cy;
+    const std::uint32_t code = NeighbourLists::code(nb.sx[q], nb.sy[q]);
     const std::uint32_t* members = grid_.begin(c);
-    for (std::uint32_t k = 0; k < grid_.count(c); ++k) {
+    for (std::uint32_t k = 0; k < members_n; ++k) {
       const std::uint32_t j = members[k];
-      if (j == i || (only_higher_ids && j < i)) continue;
       const NeighbourBox& bj = boxes_[j];
       // Closest approach of the two boxes (each disk may be anywhere in its own).
       const double gx = positive_part(std::abs(bj.cx + ox) - 2.0 * h_);
       const double gy = positive_part(std::abs(bj.cy + oy) - 2.0 * h_);
       const double reach = ri + bj.r + reach_margin_;
-      if (gx * gx + gy * gy <= reach * reach) pair(j, NeighbourLists::code(nb.sx[q], nb.sy[q]));
+      // Written always, kept if within reach: about a third are, at random,
+      // and a branch on it mispredicted often (gas rebuilds -N %).
+      out[n] = NeighbourLists::entry(j, code);
+      n += static_cast<std::uint32_t>((gx * gx + gy * gy <= reach * reach) & (j != i));
     }
   }
+  return n;
 }
 
 void SimulationImpl::relink_all() {
   lists_.clear();
   const auto n = static_cast<std::uint32_t>(disks_.size());
   for (std::uint32_t i = 0; i < n; ++i) place_box(i);
-  for (std::uint32_t i = 0; i < n; ++i) link(i, true);  // each pair once
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const std::uint32_t found = collect_box_neighbours(i);
+    for (std::uint32_t k = 0; k < found; ++k) {
+      const std::uint32_t j = NeighbourLists::id(fresh_[k]);
+      if (j > i) lists_.add_pair(i, j, NeighbourLists::image(fresh_[k]));  // each pair once
+    }
+  }
 }
 
 void SimulationImpl::rebuild(std::uint32_t i) {
   place_box(i);
   // A disk moved by a period gets new image codes for all its partners;
   // relink treats those entries as departed and new.
-  fresh_.clear();
-  for_each_box_neighbour(i, false,
-                         [&](std::uint32_t j, std::uint32_t c) { fresh_.push_back(NeighbourLists::entry(j, c)); });
-  lists_.relink(i, fresh_.data(), static_cast<std::uint32_t>(fresh_.size()));
+  const std::uint32_t found = collect_box_neighbours(i);
+  lists_.relink(i, fresh_.data(), found);
 #ifndef NDEBUG
   if (!lists_.symmetric_at(i)) throw Error(fmt::format("engine: neighbour lists of disk {} not symmetric after a rebuild", i));
 #endif

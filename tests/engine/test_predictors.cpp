@@ -90,6 +90,25 @@ TEST(FirstDownwardCrossing, LinearCrossingIsTheZeroAccelerationCaseBitForBit) {
   }
 }
 
+
+// The branch-free exit time of an interval (the gas's neighbour-box exits)
+// must be the earlier of the two linear crossings, bit for bit, for every
+// sign of v (±0 included) and gaps at, below and above zero.
+TEST(IntervalExitTime, IsTheEarlierLinearCrossingBitForBit) {
+  EXPECT_DOUBLE_EQ(interval_exit_time(1.0, 3.0, 0.5), 6.0);
+  EXPECT_DOUBLE_EQ(interval_exit_time(1.0, 3.0, -0.5), 2.0);
+  EXPECT_EQ(interval_exit_time(1.0, 3.0, 0.0), kNever);
+  EXPECT_EQ(interval_exit_time(1.0, 3.0, -0.0), kNever);
+  EXPECT_EQ(interval_exit_time(-1e-17, 3.0, -1.0), 0.0);  // past the lower end by round-off, moving out
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int k = 0; k < 100000; ++k) {
+    const double lo = k % 5 == 0 ? (k % 2 ? 0.0 : -0.0) : u(rng) * 0.3, hi = k % 13 == 0 ? -1e-17 : u(rng) * 0.3;
+    const double v = k % 11 == 0 ? (k % 2 ? 0.0 : -0.0) : u(rng);
+    const double t = interval_exit_time(lo, hi, v), ref = std::min(linear_crossing(lo, v), linear_crossing(hi, -v));
+    ASSERT_EQ(std::memcmp(&t, &ref, sizeof t), 0) << "lo = " << lo << ", hi = " << hi << ", v = " << v;
+  }
+}
 TEST(FirstDownwardCrossing, PushedAwayNeverArrives) {
   EXPECT_EQ(first_downward_crossing(1.0, -1.0, 10.0), kNever);  // decelerated before reaching 0
   EXPECT_NEAR(first_downward_crossing(1.0, -10.0, 10.0), (10.0 - std::sqrt(80.0)) / 10.0, 1e-15);
