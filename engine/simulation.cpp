@@ -647,6 +647,13 @@ std::uint32_t SimulationImpl::collect_box_neighbours(std::uint32_t i) {
   const NeighbourBox& bi = boxes_[i];
   const double ri = disks_[i].r;
   const CellNeighbours& nb = neighbours_[bi.cell];
+  // Beyond the L3 cache the members' boxes are the misses: request every
+  // one before the first is tested, so that they overlap (gas N = 1e5 +6-9 %).
+  if (pipeline_prefetch_)
+    for (int q = 0; q < nb.n; ++q) {
+      const std::uint32_t* members = grid_.begin(nb.cell[q]);
+      for (std::uint32_t k = 0; k < grid_.count(nb.cell[q]); ++k) __builtin_prefetch(&boxes_[members[k]]);
+    }
   std::uint32_t n = 0;
   for (int q = 0; q < nb.n; ++q) {
     const int c = nb.cell[q];
