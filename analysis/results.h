@@ -197,8 +197,8 @@ struct RunAnalysis {
 };
 
 // Runs with the same opening (differing only in seed) averaged: mean of the
-// members, error = standard error of the members (n >= 2) or the single run's
-// own error (n = 1).
+// members, error = the larger of the members' standard error and the error
+// their own errors give the mean (n >= 2), or the single run's own error (n = 1).
 struct EnsemblePoint {
   double opening = kNaN;
   std::vector<std::size_t> members;  // indices into SweepAnalysis::runs

@@ -13,16 +13,24 @@
 namespace hopperflow::analysis {
 namespace {
 
-// Mean of the members' values; error = standard error of the members when
-// there are two or more, else the single member's own error.
+// Mean of the members' values. Error, with two or more members: the larger
+// of their standard error and the error their own errors give the mean,
+// sqrt(sum sigma_i^2) / n. With few seeds the spread alone can come out far
+// below either run's own uncertainty by chance (two runs of the paper's
+// system at A = 8 agreed to 0.002 in v_flow, with block errors of 0.005 and
+// 0.008), and the weighted fits across openings would then lean on that
+// point. One member: its own error.
 Value ensemble_value(const std::vector<Value>& v) {
   std::vector<double> ok;
   std::string note;
+  double own2 = 0;  // sum of the members' squared errors (NaN if one has none)
   for (const auto& x : v) {
-    if (x.available())
+    if (x.available()) {
       ok.push_back(x.value);
-    else if (note.empty())
+      own2 += x.error * x.error;
+    } else if (note.empty()) {
       note = x.note;
+    }
   }
   if (ok.empty()) return {kNaN, kNaN, note.empty() ? "not available" : note};
   double m = 0;
@@ -34,7 +42,9 @@ Value ensemble_value(const std::vector<Value>& v) {
   }
   double s2 = 0;
   for (double x : ok) s2 += (x - m) * (x - m);
-  return {m, std::sqrt(s2 / (ok.size() - 1) / ok.size()), {}};
+  const double spread = std::sqrt(s2 / (ok.size() - 1) / ok.size());
+  const double own = std::sqrt(own2) / ok.size();
+  return {m, std::isfinite(own) ? std::max(spread, own) : spread, {}};
 }
 
 template <class Get>

@@ -61,8 +61,21 @@ TEST(Sweep, EnsemblesAverageSeeds) {
   const auto& e = sw.ensembles[1];  // A = 3.5
   ASSERT_EQ(e.members.size(), 2u);
   EXPECT_NEAR(e.v_flow.value, 0.25 * (3.5 - kA0), 1e-12);
-  EXPECT_NEAR(e.v_flow.error, 0.002, 1e-12);  // standard error of ±0.002
+  // The seeds differ by ±0.002 (standard error 0.002), less than their own
+  // errors of 0.01 imply for the mean: the error is the propagated one.
+  EXPECT_NEAR(e.v_flow.error, 0.01 / std::sqrt(2.0), 1e-12);
   EXPECT_TRUE(sw.warnings.empty());
+}
+
+// Seeds that scatter more than their own errors say: the spread sets the error.
+TEST(Sweep, EnsembleErrorIsTheSpreadWhenSeedsDisagree) {
+  std::vector<RunAnalysis> runs;
+  for (std::uint64_t seed : {1u, 2u, 3u}) runs.push_back(fake_run(5.0, seed, 0.03 * (static_cast<double>(seed) - 2.0)));
+  const auto sw = analyze_sweep(runs);
+  ASSERT_EQ(sw.ensembles.size(), 1u);
+  const auto& e = sw.ensembles[0];
+  EXPECT_NEAR(e.v_flow.value, 0.25 * (5.0 - kA0), 1e-12);
+  EXPECT_NEAR(e.v_flow.error, 0.03 / std::sqrt(3.0), 1e-12);  // sd 0.03 over 3 seeds; own errors give 0.0058
 }
 
 TEST(Sweep, LinearFlowFitGivesA0) {
