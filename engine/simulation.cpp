@@ -671,8 +671,8 @@ std::uint32_t SimulationImpl::collect_box_neighbours(std::uint32_t i) {
       const double gy = positive_part(std::abs(bj.cy + oy) - 2.0 * h_);
       const double reach = ri + bj.r + reach_margin_;
       // Written always, kept (the count advances) if within reach: about a
-      // third are, at random, and a branch on it mispredicted often (without
-      // it the gas at N = 1000 runs 3.5 % faster).
+      // third are, at random, and a branch on it mispredicted often (this
+      // form made the gas at N = 1000 3.5 % faster).
       out[n] = NeighbourLists::entry(j, code);
       n += static_cast<std::uint32_t>((gx * gx + gy * gy <= reach * reach) & (j != i));
     }
