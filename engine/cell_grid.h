@@ -3,9 +3,11 @@
 // closer than that are in the same or one of the 8 neighbouring cells. The
 // engine files neighbour-box centres here (min_size = dmax + 2h) and scans it
 // only to rebuild a neighbour list, to re-insert a disk or to check overlaps.
-// Each cell holds disk ids in a fixed-capacity slot array (no pointer chasing);
-// the capacity is the packing bound for the cell size and grows if ever
-// exceeded (e.g. many disks above an open lid share the unbounded top row).
+// Each cell is one block of words, its count followed by its disk ids (no
+// pointer chasing). Blocks are sized for the mean occupancy, not for the
+// packing bound, and all double if a cell ever fills (e.g. many disks above
+// an open lid share the unbounded top row): at N = 1e5 the grid is then
+// 1.6 MB instead of 5.6, which leaves the L3 cache to the event data.
 // Along a wall-bounded direction cell_of clamps, so the first and last cells
 // take every point beyond them; along a periodic one points wrap.
 //
@@ -26,20 +28,21 @@ namespace hopperflow::engine {
 class CellGrid {
  public:
   CellGrid() = default;
-  CellGrid(double width, double height, double min_size, bool periodic_x, bool periodic_y,
-           std::size_t disks, double smallest_diameter = 0.0)
+  CellGrid(double width, double height, double min_size, bool periodic_x, bool periodic_y, std::size_t disks)
       : width_(width), height_(height), periodic_x_(periodic_x), periodic_y_(periodic_y) {
     nx_ = std::max(1, static_cast<int>(std::floor(width / min_size)));
     ny_ = std::max(1, static_cast<int>(std::floor(height / min_size)));
     cw_ = width / nx_;
     ch_ = height / ny_;
-    // Packing bound: a k x k sub-grid of squares with diagonal < smallest
-    // diameter holds at most one centre each (+2 for round-off at the borders).
-    const double dmin = smallest_diameter > 0 ? smallest_diameter : min_size;
-    const int k = static_cast<int>(std::floor(std::max(cw_, ch_) * std::sqrt(2.0) / dmin)) + 1;
-    capacity_ = k * k + 2;
-    count_.assign(static_cast<std::size_t>(nx_) * ny_, 0);
-    slots_.assign(count_.size() * capacity_, 0);
+    // A block holds the count and at least the mean occupancy + 4 members
+    // (8 words, 7 members, for the gas and the hopper, where no cell was
+    // seen to hold more than 6); growing keeps every cell's order, so when
+    // it happens changes nothing but memory.
+    const std::size_t cells = static_cast<std::size_t>(nx_) * ny_;
+    const double mean = static_cast<double>(disks) / static_cast<double>(cells);
+    block_ = 8;
+    while (block_ < mean + 5.0) block_ *= 2;
+    words_.assign(cells * block_, 0);
     slot_of_.assign(disks, 0);
   }
 
@@ -61,47 +64,44 @@ class CellGrid {
     return j * nx_ + i;
   }
 
-  std::uint32_t count(int cell) const { return count_[cell]; }
-  const std::uint32_t* begin(int cell) const { return &slots_[static_cast<std::size_t>(cell) * capacity_]; }
+  std::uint32_t count(int cell) const { return words_[base(cell)]; }
+  const std::uint32_t* begin(int cell) const { return &words_[base(cell) + 1]; }
 
   void insert(std::uint32_t disk, int cell) {
-    if (count_[cell] == static_cast<std::uint32_t>(capacity_)) grow();
-    const std::size_t base = static_cast<std::size_t>(cell) * capacity_;
-    slot_of_[disk] = count_[cell];
-    slots_[base + count_[cell]++] = disk;
+    if (words_[base(cell)] == block_ - 1) grow();
+    std::uint32_t& n = words_[base(cell)];
+    slot_of_[disk] = n;
+    words_[base(cell) + 1 + n++] = disk;
   }
   void remove(std::uint32_t disk, int cell) {
-    const std::size_t base = static_cast<std::size_t>(cell) * capacity_;
+    const std::size_t b = base(cell);
     const std::uint32_t s = slot_of_[disk];
-    const std::uint32_t last = slots_[base + --count_[cell]];
-    slots_[base + s] = last;
+    const std::uint32_t last = words_[b + words_[b]--];
+    words_[b + 1 + s] = last;
     slot_of_[last] = s;
   }
 
-  std::size_t bytes() const {
-    return count_.capacity() * sizeof(std::uint32_t) + slots_.capacity() * sizeof(std::uint32_t) +
-           slot_of_.capacity() * sizeof(std::uint32_t);
-  }
+  std::size_t bytes() const { return (words_.capacity() + slot_of_.capacity()) * sizeof(std::uint32_t); }
 
  private:
+  std::size_t base(int cell) const { return static_cast<std::size_t>(cell) * block_; }
   void grow() {
-    const int old = capacity_;
-    capacity_ *= 2;
-    Slots slots(count_.size() * capacity_, 0);
-    for (std::size_t c = 0; c < count_.size(); ++c)
-      for (std::uint32_t k = 0; k < count_[c]; ++k) slots[c * capacity_ + k] = slots_[c * old + k];
-    slots_.swap(slots);
+    const std::uint32_t old = block_;
+    block_ *= 2;
+    Words w(words_.size() / old * block_, 0);
+    for (std::size_t c = 0; c < words_.size() / old; ++c)
+      for (std::uint32_t k = 0; k <= words_[c * old]; ++k) w[c * block_ + k] = words_[c * old + k];
+    words_.swap(w);
   }
 
   double width_ = 0, height_ = 0;
   bool periodic_x_ = false, periodic_y_ = false;
   int nx_ = 1, ny_ = 1;
   double cw_ = 1, ch_ = 1;
-  int capacity_ = 1;
-  std::vector<std::uint32_t> count_;
-  using Slots = std::vector<std::uint32_t, AlignedAllocator<std::uint32_t>>;
-  Slots slots_;
-  Slots slot_of_;
+  std::uint32_t block_ = 8;
+  using Words = std::vector<std::uint32_t, AlignedAllocator<std::uint32_t>>;
+  Words words_;
+  Words slot_of_;
 };
 
 }  // namespace hopperflow::engine

@@ -100,14 +100,18 @@ enum NearBits : std::uint8_t {
 enum WallId : std::uint8_t { kLeft, kRight, kFloor, kLid, kFunnel0, kFunnel1 };
 enum BoxSide : std::uint8_t { kXLo, kXHi, kYLo, kYHi };
 
-// The cells a disk in a given cell can touch, with the periodic image shift
-// (in box lengths) to add to positions read from each.
-struct CellNeighbours {
-  std::int32_t cell[9];
+// The cells a disk in a given cell can touch, as offsets from its cell
+// (own cell first), with the periodic image shift (in box lengths) to add to
+// positions read from each. Cells share one of 16 stencils by which edges
+// of the grid they lie on: a table per cell (64 bytes each, 3.2 MB at
+// N = 1e5) cost the gas at N = 1e5 2-3 % in cache misses, computing the
+// cells per rebuild cost N = 1000 1.5 %.
+struct CellStencil {
+  std::int32_t delta[9];
   std::int8_t sx[9], sy[9];  // image shift in periods: -1, 0, +1
   std::int8_t n = 0;
 };
-static_assert(sizeof(CellNeighbours) <= 64);
+static_assert(sizeof(CellStencil) <= 64);
 
 constexpr std::uint32_t kNoDisk = 0xFFFFFFFFu;
 
@@ -238,11 +242,12 @@ class SimulationImpl {
   // Calls f(j, disk j, image shift) for every disk in the 3 x 3 cells around `cell`.
   template <class F>
   void for_each_neighbour(int cell, F&& f) const {
-    const CellNeighbours& nb = neighbours_[cell];
-    for (int q = 0; q < nb.n; ++q) {
-      const std::uint32_t* members = grid_.begin(nb.cell[q]);
-      for (std::uint32_t k = 0; k < grid_.count(nb.cell[q]); ++k)
-        f(members[k], disks_[members[k]], Vec2{shift_x_[nb.sx[q] + 1], shift_y_[nb.sy[q] + 1]});
+    const CellStencil& st = stencil(cell);
+    for (int q = 0; q < st.n; ++q) {
+      const int c = cell + st.delta[q];
+      const std::uint32_t* members = grid_.begin(c);
+      for (std::uint32_t k = 0; k < grid_.count(c); ++k)
+        f(members[k], disks_[members[k]], Vec2{shift_x_[st.sx[q] + 1], shift_y_[st.sy[q] + 1]});
     }
   }
 
@@ -264,6 +269,7 @@ class SimulationImpl {
   template <bool kGravity, bool kWalls, bool kImages>
   void predict_as(std::uint32_t i, std::uint32_t exclude);
   void schedule_tick();
+  void make_stencils();  // stencils_ and stencil_of_ for grid_
   void do_disk_disk(std::uint32_t i, std::uint32_t j);
   void predict_after_grazing(std::uint32_t i, std::uint32_t j);
   void do_box_exit(std::uint32_t i);
@@ -273,6 +279,7 @@ class SimulationImpl {
   // leaves the partners that stay alone).
   void rebuild(std::uint32_t i);
   void place_box(std::uint32_t i);
+  const CellStencil& stencil(int cell) const { return stencils_[stencil_of_[cell]]; }
   // Every disk whose box comes within reach of i's, as list entries
   // (NeighbourLists::entry) in fresh_[0, n); returns n.
   std::uint32_t collect_box_neighbours(std::uint32_t i);
@@ -307,7 +314,8 @@ class SimulationImpl {
   bool pipeline_prefetch_ = false;  // N >= kPipelineFrom
   void prefetch_ahead(std::uint32_t key) const;
   CellGrid grid_;  // of neighbour-box centres (cells >= dmax + 2h: pairs that can meet are in 3 x 3 cells)
-  std::vector<CellNeighbours> neighbours_;
+  CellStencil stencils_[16];             // by edge bits: 1 first column, 2 last column, 4 first row, 8 last row
+  std::vector<std::uint8_t> stencil_of_;  // per cell
   std::vector<NeighbourBox, AlignedAllocator<NeighbourBox>> boxes_;  // 64-byte aligned: a box never straddles two cache lines
   NeighbourLists lists_;
   std::vector<std::uint32_t> fresh_;  // rebuild's new list, reused
@@ -389,8 +397,7 @@ SimulationImpl::SimulationImpl(const SceneDesc& scene)
                             kMaxNeighbourBox));
   h_ = s.neighbour_box * dmin;
   reach_margin_ = 1e-9 * dmax;
-  // Box centres are at least dmin - 2h apart (each disk is within h of its own).
-  grid_ = CellGrid(width_, height_, dmax + 2.0 * h_ + 2.0 * reach_margin_, px_, py_, n, dmin - 2.0 * h_);
+  grid_ = CellGrid(width_, height_, dmax + 2.0 * h_ + 2.0 * reach_margin_, px_, py_, n);
   // Three cells along a periodic direction keep the 3 x 3 neighbourhood free
   // of duplicate images.
   const double min_periodic = 3.0 * (dmax + 2.0 * h_ + 2.0 * reach_margin_);
@@ -408,31 +415,7 @@ SimulationImpl::SimulationImpl(const SceneDesc& scene)
       image_x_[NeighbourLists::code(sx, sy)] = sx * width_;
       image_y_[NeighbourLists::code(sx, sy)] = sy * height_;
     }
-  neighbours_.resize(grid_.cells());
-  for (int c = 0; c < grid_.cells(); ++c) {
-    CellNeighbours& nb = neighbours_[c];
-    // Own cell first: the likeliest partner sets a tight bound early, so the
-    // sqrt of most later candidates is skipped.
-    static constexpr int kOrder[9][2] = {{0, 0}, {-1, 0}, {1, 0}, {0, -1}, {0, 1}, {-1, -1}, {1, -1}, {-1, 1}, {1, 1}};
-    for (const auto& [ox, oy] : kOrder) {
-      int cx = grid_.ix(c) + ox, cy = grid_.iy(c) + oy;
-      int sx = 0, sy = 0;
-      if (cx < 0 || cx >= grid_.nx()) {
-        if (!px_) continue;
-        sx = cx < 0 ? -1 : 1;
-        cx -= sx * grid_.nx();
-      }
-      if (cy < 0 || cy >= grid_.ny()) {
-        if (!py_) continue;
-        sy = cy < 0 ? -1 : 1;
-        cy -= sy * grid_.ny();
-      }
-      nb.cell[nb.n] = cy * grid_.nx() + cx;
-      nb.sx[nb.n] = static_cast<std::int8_t>(sx);
-      nb.sy[nb.n] = static_cast<std::int8_t>(sy);
-      ++nb.n;
-    }
-  }
+  make_stencils();
   if (hopper_) {
     corner_[0] = {open_lo_, 0.0};
     corner_[1] = {open_hi_, 0.0};
@@ -469,6 +452,44 @@ SimulationImpl::SimulationImpl(const SceneDesc& scene)
   frame_.fields.resize(frame_.grid.size());
   start_window();
   schedule_tick();
+}
+
+void SimulationImpl::make_stencils() {
+  const int nx = grid_.nx(), ny = grid_.ny();
+  // Own cell first: the likeliest partner sets a tight bound early, so the
+  // sqrt of most later candidates is skipped.
+  static constexpr int kOrder[9][2] = {{0, 0}, {-1, 0}, {1, 0}, {0, -1}, {0, 1}, {-1, -1}, {1, -1}, {-1, 1}, {1, 1}};
+  // One axis: the cell offset and image shift of neighbour o (-1, 0, +1) of
+  // a cell on the low / high edge (both on a one-cell axis); false if o is
+  // beyond a wall. A periodic axis has at least 3 cells.
+  auto step = [](int o, bool low, bool high, bool periodic, int cells, int stride, int& delta, std::int8_t& shift) {
+    shift = 0;
+    delta = o * stride;
+    if ((o < 0 && low) || (o > 0 && high)) {
+      if (!periodic) return false;
+      shift = static_cast<std::int8_t>(o);
+      delta = -o * (cells - 1) * stride;
+    }
+    return true;
+  };
+  for (int edges = 0; edges < 16; ++edges) {
+    CellStencil& st = stencils_[edges];
+    for (const auto& [ox, oy] : kOrder) {
+      int dx = 0, dy = 0;
+      std::int8_t sx = 0, sy = 0;
+      if (!step(ox, edges & 1, edges & 2, px_, nx, 1, dx, sx) || !step(oy, edges & 4, edges & 8, py_, ny, nx, dy, sy))
+        continue;
+      st.delta[st.n] = dx + dy;
+      st.sx[st.n] = sx;
+      st.sy[st.n] = sy;
+      ++st.n;
+    }
+  }
+  stencil_of_.resize(grid_.cells());
+  for (int c = 0; c < grid_.cells(); ++c) {
+    const int ix = grid_.ix(c), iy = grid_.iy(c);
+    stencil_of_[c] = static_cast<std::uint8_t>((ix == 0) | (ix == nx - 1) << 1 | (iy == 0) << 2 | (iy == ny - 1) << 3);
+  }
 }
 
 void SimulationImpl::schedule_tick() {
@@ -646,22 +667,23 @@ void SimulationImpl::place_box(std::uint32_t i) {
 std::uint32_t SimulationImpl::collect_box_neighbours(std::uint32_t i) {
   const NeighbourBox& bi = boxes_[i];
   const double ri = disks_[i].r;
-  const CellNeighbours& nb = neighbours_[bi.cell];
+  const int cell = bi.cell;
+  const CellStencil& st = stencil(cell);
   // Beyond the L3 cache the members' boxes are the misses: request every
   // one before the first is tested, so that they overlap (gas N = 1e5 +6-9 %).
   if (pipeline_prefetch_)
-    for (int q = 0; q < nb.n; ++q) {
-      const std::uint32_t* members = grid_.begin(nb.cell[q]);
-      for (std::uint32_t k = 0; k < grid_.count(nb.cell[q]); ++k) __builtin_prefetch(&boxes_[members[k]]);
+    for (int q = 0; q < st.n; ++q) {
+      const std::uint32_t* members = grid_.begin(cell + st.delta[q]);
+      for (std::uint32_t k = 0, c = grid_.count(cell + st.delta[q]); k < c; ++k) __builtin_prefetch(&boxes_[members[k]]);
     }
   std::uint32_t n = 0;
-  for (int q = 0; q < nb.n; ++q) {
-    const int c = nb.cell[q];
+  for (int q = 0; q < st.n; ++q) {
+    const int c = cell + st.delta[q];
     const std::uint32_t members_n = grid_.count(c);
     if (n + members_n > fresh_.size()) fresh_.resize(2 * (n + members_n));
     std::uint32_t* out = fresh_.data();
-    const double ox = shift_x_[nb.sx[q] + 1] - bi.cx, oy = shift_y_[nb.sy[q] + 1] - bi.cy;
-    const std::uint32_t code = NeighbourLists::code(nb.sx[q], nb.sy[q]);
+    const double ox = shift_x_[st.sx[q] + 1] - bi.cx, oy = shift_y_[st.sy[q] + 1] - bi.cy;
+    const std::uint32_t code = NeighbourLists::code(st.sx[q], st.sy[q]);
     const std::uint32_t* members = grid_.begin(c);
     for (std::uint32_t k = 0; k < members_n; ++k) {
       const std::uint32_t j = members[k];
@@ -1208,8 +1230,8 @@ void SimulationImpl::fill_counters(Diagnostics& dg) const {
 }
 
 std::size_t SimulationImpl::bytes() const {
-  return disks_.capacity() * sizeof(Disk) +
-         neighbours_.capacity() * sizeof(CellNeighbours) + boxes_.capacity() * sizeof(NeighbourBox) +
+  return disks_.capacity() * sizeof(Disk) + stencil_of_.capacity() +
+         boxes_.capacity() * sizeof(NeighbourBox) +
          lists_.bytes() +
          queue_.size() * (sizeof(double) + 2 * sizeof(std::uint32_t)) + grid_.bytes() +
          radius_.capacity() * sizeof(double) + species_.capacity() * sizeof(int) +
