@@ -118,7 +118,6 @@ BenchResult run_bench(const BenchScene& b, int repeats, bool verbose) {
   engine::Simulation warm(b.scene);
   const double n = static_cast<double>(b.scene.n);
   r.rss_bytes_per_disk = (resident_bytes() - rss0) / n;
-  r.engine_bytes_per_disk = static_cast<double>(warm.bytes_allocated()) / n;
   // Warm-up; also yields the collision rate per unit simulated time for chunking.
   if (b.warmup_time > 0) {
     warm.run_until(b.warmup_time, {});
@@ -130,6 +129,8 @@ BenchResult run_bench(const BenchScene& b, int repeats, bool verbose) {
       dt *= 1.5;
     }
   }
+  // After the warm-up: the event queue's time buckets (large systems) fill only once events run.
+  r.engine_bytes_per_disk = static_cast<double>(warm.bytes_allocated()) / n;
   r.warmup_seconds = std::chrono::duration<double>(clock::now() - t0).count();
   r.warmup_sim_time = warm.time();
   const double per_time = static_cast<double>(warm.diagnostics().collisions) / std::max(1e-9, warm.time());

@@ -1,10 +1,27 @@
 #pragma once
-// EventQueue — an indexed 4-ary min-heap holding exactly one time per key
-// (key = disk id, plus a few extra keys for frame ticks). `update` moves a
-// key's time up or down in O(log n); there is no separate "invalidate":
-// an event that became stale because its *partner* changed is detected on
-// pop through the per-disk event counters (lazy invalidation, see
-// simulation.cpp), and a disk's own re-prediction simply overwrites its entry.
+// EventQueue — exactly one time per key (key = disk id, plus a few extra
+// keys for frame ticks), earliest first. `update` moves a key's time up or
+// down; there is no separate "invalidate": an event that became stale
+// because its *partner* changed is detected on pop through the per-disk
+// event counters (lazy invalidation, see simulation.cpp), and a disk's own
+// re-prediction simply overwrites its entry.
+//
+// Two modes, fixed by reset():
+// - plain: an indexed 4-ary min-heap of all keys (every system below 2^16
+//   disks; the heap then fits in L2 and nothing beats it, README).
+// - horizon (`horizon_target` > 0): only the near future is in the heap —
+//   the keys whose time falls before the horizon, a bucket boundary. Later
+//   times go unsorted into a ring of time buckets (width w: bucket b holds
+//   times t with trunc(t / w) = b) and an overflow list beyond the ring;
+//   when the heap runs empty, the next bucket moves into it. The heap then
+//   holds ~`horizon_target` keys instead of all N, so the root's sift-down
+//   after every event stays in L1/L2 (gas N = 1e5 +7-9 %), and a far key
+//   costs an append. Superseded far entries are left where they are and
+//   dropped when their bucket is reached (a far key's pos_ holds a stamp
+//   that only its latest entry carries). The width is tuned after every
+//   full turn of the ring so that a bucket brings ~horizon_target keys.
+//   Exact order is kept: trunc(t / w) is monotone in t, so every heap time
+//   is below every far time.
 //
 //   EventQueue q(3);
 //   q.update(0, 2.5); q.update(1, 1.0); q.update(2, kNever);
@@ -22,35 +39,83 @@ namespace hopperflow::engine {
 
 class EventQueue {
  public:
-  explicit EventQueue(std::uint32_t keys = 0) { reset(keys); }
+  explicit EventQueue(std::uint32_t keys = 0, std::uint32_t horizon_target = 0) { reset(keys, horizon_target); }
 
-  // All keys present with time +infinity.
-  void reset(std::uint32_t keys) {
-    heap_.resize(keys);
+  // All keys present with time +infinity; horizon mode if horizon_target > 0.
+  void reset(std::uint32_t keys, std::uint32_t horizon_target = 0) {
+    keys_ = keys;
+    heap_.assign(std::max<std::uint32_t>(keys, 1), Entry{kInf, 0});
     pos_.resize(keys);
-    for (std::uint32_t k = 0; k < keys; ++k) {
-      heap_[k] = {std::numeric_limits<double>::infinity(), k};
-      pos_[k] = k;
-    }
+    for (std::uint32_t k = 0; k < keys; ++k) place(k, {kInf, k});
+    n_ = keys;
+    target_ = horizon_target;
+    horizon_ = horizon_target > 0;
+    calibrated_ = false;
+    updates_ = migrated_ = turn_advances_ = 0;
+    next_ = kFarBucket;  // everything counts as near until calibrate()
+    ring_.clear();
+    pool_.clear();
+    chunk_next_.clear();
+    free_.clear();
+    overflow_.clear();
+    ring_entries_ = 0;
   }
 
-  std::uint32_t size() const { return static_cast<std::uint32_t>(heap_.size()); }
-  double top_time() const { return heap_[0].time; }
+  std::uint32_t size() const { return keys_; }
+  double top_time() const { return heap_[0].time; }  // +inf if nothing is scheduled
   std::uint32_t top_key() const { return heap_[0].key; }
-  double time_of(std::uint32_t key) const { return heap_[pos_[key]].time; }
   // The key of the root's earliest child: the next event after the top one
   // unless what the top one schedules comes first (a prefetch hint).
   std::uint32_t runner_up_key() const {
-    const std::uint32_t n = size();
-    if (n < 2) return top_key();
+    if (n_ < 2) return top_key();
     std::uint32_t best = 1;
-    for (std::uint32_t c = 2; c <= kArity && c < n; ++c) best = heap_[c].time < heap_[best].time ? c : best;
+    for (std::uint32_t c = 2; c <= kArity && c < n_; ++c) best = heap_[c].time < heap_[best].time ? c : best;
     return heap_[best].key;
   }
 
   // Sets the time of `key` (any direction).
   void update(std::uint32_t key, double time) {
-    std::uint32_t i = pos_[key];
+    if (!horizon_) [[likely]] {
+      change(pos_[key], time);
+      return;
+    }
+    update_horizon(key, time);
+  }
+
+  bool horizon_mode() const { return horizon_; }
+  std::uint64_t retunes() const { return retunes_; }  // width changes so far (tests)
+  std::size_t bytes() const {
+    return heap_.capacity() * sizeof(Entry) + pos_.capacity() * sizeof(std::uint32_t) +
+           (pool_.capacity() + overflow_.capacity()) * sizeof(Far) +
+           (chunk_next_.capacity() + free_.capacity()) * sizeof(std::uint32_t) + ring_.capacity() * sizeof(Bucket);
+  }
+
+ private:
+  struct Entry {
+    double time;
+    std::uint32_t key;
+  };
+  struct Far {
+    double time;
+    std::uint32_t key, stamp;
+  };
+  static constexpr std::uint32_t kChunk = 64;  // entries of a bucket chunk (1 KiB)
+  static constexpr std::uint32_t kNoChunk = 0xFFFFFFFFu;
+  struct Bucket {
+    std::uint32_t head = kNoChunk, tail = kNoChunk, fill = 0;  // fill: entries in the tail chunk
+  };
+  static constexpr double kInf = std::numeric_limits<double>::infinity();
+  static constexpr std::uint32_t kArity = 4;
+  static constexpr std::uint32_t kPrefetchFrom = 1u << 14;  // entries: 256 KiB of heap
+  static constexpr std::uint32_t kFarBit = 1u << 31;        // pos_ of a far key: kFarBit | stamp
+  static constexpr std::int64_t kFarBucket = std::numeric_limits<std::int64_t>::max() / 2;  // +inf and beyond
+
+  // --- the heap
+  void place(std::uint32_t i, Entry e) {
+    heap_[i] = e;
+    pos_[e.key] = i;
+  }
+  [[gnu::always_inline]] void change(std::uint32_t i, double time) {
     const double old = heap_[i].time;
     heap_[i].time = time;
     if (time < old) {
@@ -59,20 +124,9 @@ class EventQueue {
       sift_down(i);
     }
   }
-
- private:
-  struct Entry {
-    double time;
-    std::uint32_t key;
-  };
-  static constexpr std::uint32_t kArity = 4;
-  static constexpr std::uint32_t kPrefetchFrom = 1u << 14;  // entries: 256 KiB of heap
-
-  void place(std::uint32_t i, Entry e) {
-    heap_[i] = e;
-    pos_[e.key] = i;
-  }
-  void sift_up(std::uint32_t i) {
+  // (always_inline: with the horizon functions as more callers GCC stopped
+  // inlining the sifts into predict(), and the hopper ran 6 % slower.)
+  [[gnu::always_inline]] void sift_up(std::uint32_t i) {
     const Entry e = heap_[i];
     while (i > 0) {
       const std::uint32_t parent = (i - 1) / kArity;
@@ -82,9 +136,9 @@ class EventQueue {
     }
     place(i, e);
   }
-  void sift_down(std::uint32_t i) {
+  [[gnu::always_inline]] void sift_down(std::uint32_t i) {
     const Entry e = heap_[i];
-    const std::uint32_t n = size();
+    const std::uint32_t n = n_;
     for (;;) {
       const std::uint32_t first = kArity * i + 1;
       if (first >= n) break;
@@ -112,9 +166,228 @@ class EventQueue {
     }
     place(i, e);
   }
+  void heap_push(std::uint32_t key, double time) {
+    const std::uint32_t i = n_++;
+    place(i, {time, key});
+    sift_up(i);
+  }
+  void heap_remove(std::uint32_t i) {
+    const double old = heap_[i].time;
+    const Entry last = heap_[--n_];
+    heap_[n_].time = kInf;  // an empty heap's top reads +inf
+    if (i == n_) return;
+    place(i, last);
+    if (last.time < old) {
+      sift_up(i);
+    } else if (last.time > old) {
+      sift_down(i);
+    }
+  }
 
+  // --- the horizon
+  // The bucket of time t: truncation is monotone, which is all the order needs.
+  std::int64_t bucket(double t) const {
+    const double q = t * inv_width_;
+    return q < 4e18 && q > -4e18 ? static_cast<std::int64_t>(q) : (q > 0 ? kFarBucket : -kFarBucket);
+  }
+  std::int64_t ring_end() const { return next_ + static_cast<std::int64_t>(ring_.size()); }
+  bool valid(const Far& f) const { return pos_[f.key] == (kFarBit | f.stamp); }
+
+  [[gnu::noinline]] void update_horizon(std::uint32_t key, double time) {
+    if (!calibrated_) {
+      change(pos_[key], time);
+      if (++updates_ >= 2ull * keys_) calibrate();
+      return;
+    }
+    const std::uint32_t loc = pos_[key];
+    const bool near = bucket(time) < next_;
+    if (loc < kFarBit) {
+      if (near) {
+        change(loc, time);
+      } else {
+        heap_remove(loc);
+        far_push(key, time);
+        if (n_ == 0) refill();
+      }
+    } else if (near) {
+      heap_push(key, time);  // its far entry is now stale
+    } else {
+      far_push(key, time);
+    }
+  }
+
+  void far_push(std::uint32_t key, double time) {
+    const std::int64_t b = bucket(time);
+    stamp_ = (stamp_ + 1) & (kFarBit - 1);
+    pos_[key] = kFarBit | stamp_;
+    const Far f{time, key, stamp_};
+    if (b < ring_end()) {
+      append(ring_[static_cast<std::size_t>(b) & (ring_.size() - 1)], f);
+    } else {
+      overflow_.push_back(f);
+    }
+  }
+
+  // A bucket is a chain of chunks from one pool. A migrated bucket's chunks
+  // go back on a stack and are the next ones filled, while still in the
+  // cache; per-bucket vectors kept the largest size each bucket ever had
+  // (~20 N entries at N = 1e5) and were cold when appended to.
+  void append(Bucket& b, const Far& f) {
+    if (b.tail == kNoChunk || b.fill == kChunk) {
+      std::uint32_t c;
+      if (!free_.empty()) {
+        c = free_.back();
+        free_.pop_back();
+      } else {
+        c = static_cast<std::uint32_t>(chunk_next_.size());
+        chunk_next_.push_back(kNoChunk);
+        pool_.resize(pool_.size() + kChunk);
+      }
+      chunk_next_[c] = kNoChunk;
+      (b.tail == kNoChunk ? b.head : chunk_next_[b.tail]) = c;
+      b.tail = c;
+      b.fill = 0;
+    }
+    pool_[static_cast<std::size_t>(b.tail) * kChunk + b.fill++] = f;
+    ++ring_entries_;
+  }
+  // Calls f(entry) for every entry of b, then empties b (its chunks back on the stack).
+  template <class F>
+  void drain(Bucket& b, F&& f) {
+    for (std::uint32_t c = b.head; c != kNoChunk;) {
+      const std::uint32_t n = c == b.tail ? b.fill : kChunk;
+      const Far* e = &pool_[static_cast<std::size_t>(c) * kChunk];
+      for (std::uint32_t k = 0; k < n; ++k) f(e[k]);
+      ring_entries_ -= n;
+      migrated_ += n;
+      const std::uint32_t next = chunk_next_[c];
+      free_.push_back(c);
+      c = next;
+    }
+    b = Bucket{};
+  }
+
+  // Overflow entries that now fall within the ring move into it; stale ones
+  // are dropped. Done whenever next_ crosses a multiple of the ring size, so
+  // an overflow entry (bucket >= ring_end() when pushed) is in the ring
+  // before its bucket is reached.
+  void redistribute() {
+    std::size_t kept = 0;
+    for (const Far& f : overflow_) {
+      if (!valid(f)) continue;
+      const std::int64_t b = bucket(f.time);
+      if (b < ring_end()) {
+        append(ring_[static_cast<std::size_t>(b) & (ring_.size() - 1)], f);
+      } else {
+        overflow_[kept++] = f;
+      }
+    }
+    overflow_.resize(kept);
+  }
+
+  // The heap ran empty: move buckets into it until it holds something.
+  void refill() {
+    const auto mask = static_cast<std::int64_t>(ring_.size() - 1);
+    while (n_ == 0) {
+      if (ring_entries_ == 0) {
+        // Jump to the earliest overflow bucket (nothing in between).
+        std::int64_t lo = kFarBucket;
+        for (const Far& f : overflow_)
+          if (valid(f)) lo = std::min(lo, bucket(f.time));
+        if (lo >= kFarBucket) return;  // only +inf left
+        next_ = lo;
+        redistribute();
+      } else if ((next_ & mask) == 0) {
+        if (turn_advances_ >= ring_.size() && retune()) continue;
+        redistribute();
+      }
+      drain(ring_[static_cast<std::size_t>(next_ & mask)], [this](const Far& f) {
+        if (valid(f)) heap_push(f.key, f.time);
+      });
+      ++turn_advances_;
+      ++next_;
+    }
+  }
+
+  // All valid keys re-filed from scratch with the current width: the
+  // earliest bucket goes to the heap, the rest far.
+  void refile() {
+    std::vector<Entry> all(heap_.begin(), heap_.begin() + n_);
+    for (Bucket& b : ring_)
+      drain(b, [&](const Far& f) {
+        if (valid(f)) all.push_back({f.time, f.key});
+      });
+    for (const Far& f : overflow_)
+      if (valid(f)) all.push_back({f.time, f.key});
+    overflow_.clear();
+    ring_entries_ = 0;
+    while (n_ > 0) heap_remove(n_ - 1);
+    double t0 = kInf;
+    for (const Entry& e : all) t0 = std::min(t0, e.time);
+    next_ = t0 < kInf ? bucket(t0) + 1 : 0;
+    for (const Entry& e : all) {
+      if (bucket(e.time) < next_) {
+        heap_push(e.key, e.time);
+      } else {
+        far_push(e.key, e.time);
+      }
+    }
+  }
+
+  // After a full turn of the ring: if a bucket brought far from target_
+  // keys on average, re-file with the width that would have given target_
+  // (changed by at most 8x at once). Returns whether it re-filed.
+  bool retune() {
+    const double avg = static_cast<double>(migrated_) / static_cast<double>(turn_advances_);
+    if (avg > 0.5 * target_ && avg < 2.0 * target_) {
+      migrated_ = turn_advances_ = 0;
+      return false;
+    }
+    const double factor = avg > 0 ? std::clamp(target_ / avg, 0.125, 8.0) : 8.0;
+    inv_width_ /= factor;
+    ++retunes_;
+    refile();
+    migrated_ = turn_advances_ = 0;  // refile's draining counts nothing
+    return true;
+  }
+
+  // The first width, once every key has been predicted (2 N updates): the
+  // spread of the target_ earliest times. The ring spans ~8 N keys' worth
+  // of buckets, so that the overflow holds little but +inf.
+  void calibrate() {
+    calibrated_ = true;
+    std::vector<double> t;
+    for (std::uint32_t i = 0; i < n_; ++i)
+      if (heap_[i].time < kInf) t.push_back(heap_[i].time);
+    if (t.size() < 2 * static_cast<std::size_t>(target_)) {  // too few scheduled keys: stay a plain heap
+      horizon_ = false;
+      return;
+    }
+    std::nth_element(t.begin(), t.begin() + target_, t.end());
+    const double t0 = *std::min_element(t.begin(), t.begin() + target_);
+    const double width = t[target_] - t0;
+    inv_width_ = width > 0 ? 1.0 / width : 1.0;
+    std::size_t buckets = 8;
+    while (buckets < 8ull * keys_ / target_) buckets *= 2;
+    ring_.assign(buckets, Bucket{});
+    refile();
+    migrated_ = turn_advances_ = 0;
+  }
+
+  std::uint32_t keys_ = 0, n_ = 0;  // keys; entries in the heap (all keys in plain mode)
+  std::uint32_t target_ = 0;
+  bool horizon_ = false, calibrated_ = false;
+  std::uint64_t updates_ = 0, migrated_ = 0, turn_advances_ = 0, retunes_ = 0;
+  double inv_width_ = 1.0;
+  std::int64_t next_ = kFarBucket;  // the first bucket not yet in the heap: the horizon
+  std::uint32_t stamp_ = 0;
+  std::size_t ring_entries_ = 0;       // in the ring, stale ones included
+  std::vector<Bucket> ring_;  // a power of two of buckets
+  std::vector<Far> pool_;     // the buckets' chunks, kChunk entries each
+  std::vector<std::uint32_t> chunk_next_, free_;  // per chunk: the next in its bucket; chunks not in use
+  std::vector<Far> overflow_;
   std::vector<Entry, AlignedAllocator<Entry>> heap_;  // large heaps on huge pages (aligned_allocator.h)
-  std::vector<std::uint32_t, AlignedAllocator<std::uint32_t>> pos_;
+  std::vector<std::uint32_t, AlignedAllocator<std::uint32_t>> pos_;  // heap index, or kFarBit | stamp
 };
 
 }  // namespace hopperflow::engine

@@ -126,6 +126,10 @@ constexpr double kGrazingSpeed = 1e-12;
 // the elastic gas +3-4 % at N = 7e4, +9 % at 1e5, +14 % at 2e5, neutral at
 // 1.6e4-4e4 and -2 to -4 % below, where everything is cached.
 constexpr std::uint32_t kPipelineFrom = 1u << 16;
+// From the same size on, the event queue keeps only the near future in its
+// heap, about this many keys (EventQueue's horizon mode; 1024 and 4096 gave
+// the same at N = 1e5).
+constexpr std::uint32_t kHorizonTarget = 1024;
 constexpr double kRebaseInterval = 1.0;  // longest s = t - t_ref between re-basings
 constexpr double kReinsertRetry = 0.01;  // time until a blocked re-insertion is retried
 constexpr int kReinsertAttempts = 100;
@@ -445,7 +449,8 @@ SimulationImpl::SimulationImpl(const SceneDesc& scene)
   relink_all();
   tick_key_ = static_cast<std::uint32_t>(n);
   pipeline_prefetch_ = n >= kPipelineFrom;
-  queue_.reset(static_cast<std::uint32_t>(n) + 1);
+  // Beyond the L3 cache only the near future is kept in the heap (event_queue.h).
+  queue_.reset(static_cast<std::uint32_t>(n) + 1, pipeline_prefetch_ ? kHorizonTarget : 0);
   for (std::uint32_t i = 0; i < n; ++i) predict(i);
 
   frame_.grid = FieldGrid::make(s.field_box, width_, height_);
@@ -1233,7 +1238,7 @@ std::size_t SimulationImpl::bytes() const {
   return disks_.capacity() * sizeof(Disk) + stencil_of_.capacity() +
          boxes_.capacity() * sizeof(NeighbourBox) +
          lists_.bytes() +
-         queue_.size() * (sizeof(double) + 2 * sizeof(std::uint32_t)) + grid_.bytes() +
+         queue_.bytes() + grid_.bytes() +
          radius_.capacity() * sizeof(double) + species_.capacity() * sizeof(int) +
          frame_.position.capacity() * 2 * sizeof(Vec2) + frame_.collisions.capacity() * sizeof(std::uint32_t) +
          pairs_.bytes() + frame_.pairs.capacity() * sizeof(PairCount);

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <map>
 #include <random>
+#include <set>
 #include <vector>
 
 #include "engine/aligned_allocator.h"
@@ -303,6 +304,71 @@ TEST(EventQueue, LargeHeapMatchesSortingUnderUpdates) {
   for (double expected : sorted) {
     ASSERT_EQ(q.top_time(), expected);
     ASSERT_EQ(ref[q.top_key()], expected);
+    q.update(q.top_key(), kNever);
+  }
+}
+
+// Horizon mode (large systems): only the near future in the heap, later
+// times in a ring of buckets and an overflow list. Driven like the engine
+// (pop the earliest and push it later, move other keys either way, some to
+// +inf) with a tiny target, so that buckets, the overflow, jumps over empty
+// buckets and re-tuning of the width all happen; the top must be the
+// earliest of a sorted reference after every step.
+TEST(EventQueue, HorizonModeMatchesSortingUnderUpdates) {
+  Rng rng(17);
+  const std::uint32_t n = 3000;
+  EventQueue q(n, 8);
+  std::set<std::pair<double, std::uint32_t>> sorted;
+  std::vector<double> ref(n, kNever);
+  auto set = [&](std::uint32_t k, double t) {
+    sorted.erase({ref[k], k});
+    ref[k] = t;
+    sorted.insert({t, k});
+    q.update(k, t);
+  };
+  for (std::uint32_t k = 0; k < n; ++k) set(k, rng.uniform(0, 1));
+  double now = 0, scale = 1;
+  for (int step = 0; step < 300000; ++step) {
+    if (step == 100000) scale = 0.01;  // events 100x denser: the width must re-tune
+    if (step == 200000) scale = 5.0;   // and sparser again
+    const auto [t, k] = *sorted.begin();
+    ASSERT_EQ(q.top_time(), t) << "step " << step;
+    ASSERT_EQ(ref[q.top_key()], t) << "step " << step;
+    ASSERT_GE(t, now);
+    now = t;
+    const std::uint32_t top = q.top_key();
+    // The popped key: usually soon, sometimes far beyond the ring, sometimes never.
+    const double u = rng.uniform();
+    set(top, u < 0.02 ? kNever : now + scale * (u < 0.05 ? 50.0 * rng.uniform() : rng.uniform()));
+    const auto other = static_cast<std::uint32_t>(rng.below(n));
+    if (ref[other] < kNever || rng.uniform() < 0.5) set(other, now + scale * rng.uniform(0, 2));
+    if (step % 1000 == 0) set(static_cast<std::uint32_t>(rng.below(n)), now);  // a tie with the top
+  }
+  EXPECT_TRUE(q.horizon_mode());
+  EXPECT_GE(q.retunes(), 2u);
+  // Draining in order reproduces the sorted times, then only +inf is left.
+  for (const auto& [t, k] : std::vector<std::pair<double, std::uint32_t>>(sorted.begin(), sorted.end())) {
+    if (t == kNever) break;
+    ASSERT_EQ(q.top_time(), t);
+    ASSERT_EQ(ref[q.top_key()], t);
+    q.update(q.top_key(), kNever);
+  }
+  EXPECT_EQ(q.top_time(), kNever);
+}
+
+// Too few keys to calibrate buckets on (fewer than twice the target): the
+// queue stays a plain heap and still sorts.
+TEST(EventQueue, HorizonModeFallsBackToAPlainHeapForFewKeys) {
+  Rng rng(19);
+  EventQueue q(100, 64);
+  const auto ev = fill_uniform(q, rng);
+  for (std::uint32_t k = 0; k < 100; ++k) q.update(k, ev[k].first);  // 2 N updates
+  EXPECT_FALSE(q.horizon_mode());
+  std::vector<double> t;
+  for (const auto& e : ev) t.push_back(e.first);
+  std::sort(t.begin(), t.end());
+  for (double expected : t) {
+    ASSERT_EQ(q.top_time(), expected);
     q.update(q.top_key(), kNever);
   }
 }
