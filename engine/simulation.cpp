@@ -126,9 +126,12 @@ constexpr double kGrazingSpeed = 1e-12;
 // the elastic gas +3-4 % at N = 7e4, +9 % at 1e5, +14 % at 2e5, neutral at
 // 1.6e4-4e4 and -2 to -4 % below, where everything is cached.
 constexpr std::uint32_t kPipelineFrom = 1u << 16;
-// From the same size on, the event queue keeps only the near future in its
-// heap, about this many keys (EventQueue's horizon mode; 1024 and 4096 gave
-// the same at N = 1e5).
+// From this many disks on the event queue keeps only the near future in its
+// heap, about kHorizonTarget keys (EventQueue's horizon mode; 1024 and 4096
+// gave the same at N = 1e5). Gas: +4.5 % at N = 8000, +6 % at 16 000, +2-5 %
+// at 40 000, +7-10 % at 1e5; equal at 2500-4000, and -1.5 to -4 % at 1000
+// (targets 32-256), where the whole heap is in L1.
+constexpr std::uint32_t kHorizonFrom = 1u << 13;
 constexpr std::uint32_t kHorizonTarget = 1024;
 constexpr double kRebaseInterval = 1.0;  // longest s = t - t_ref between re-basings
 constexpr double kReinsertRetry = 0.01;  // time until a blocked re-insertion is retried
@@ -449,8 +452,8 @@ SimulationImpl::SimulationImpl(const SceneDesc& scene)
   relink_all();
   tick_key_ = static_cast<std::uint32_t>(n);
   pipeline_prefetch_ = n >= kPipelineFrom;
-  // Beyond the L3 cache only the near future is kept in the heap (event_queue.h).
-  queue_.reset(static_cast<std::uint32_t>(n) + 1, pipeline_prefetch_ ? kHorizonTarget : 0);
+  // Beyond the L1/L2 caches only the near future is kept in the heap (event_queue.h).
+  queue_.reset(static_cast<std::uint32_t>(n) + 1, n >= kHorizonFrom ? kHorizonTarget : 0);
   for (std::uint32_t i = 0; i < n; ++i) predict(i);
 
   frame_.grid = FieldGrid::make(s.field_box, width_, height_);

@@ -61,6 +61,34 @@ TEST(Simulation, ElasticGasConservesEnergyAndMomentum) {
   EXPECT_LT(sim.max_overlap(), 1e-9);
 }
 
+// From 2^13 disks on the event queue keeps only the near future in its heap
+// (horizon mode: time buckets behind it). A large elastic gas must still
+// conserve energy without overlaps, and a clone taken mid-run, with its
+// buckets half full, must continue bit for bit like the original.
+TEST(Simulation, LargeGasWithTheHorizonQueueConservesEnergyAndClonesExactly) {
+  SceneDesc s = elastic_gas(20000, 0.70, 1e9);
+  Simulation sim(s);
+  const double e0 = kinetic(sim);
+  double t = 0, worst = -1;
+  while (sim.diagnostics().collisions < 600'000) {
+    sim.run_until(t += 0.1, {});
+    worst = std::max(worst, sim.max_overlap());
+  }
+  Simulation copy = sim.clone();
+  const double t_clone = t;
+  while (sim.diagnostics().collisions < 1'500'000) {
+    sim.run_until(t += 0.1, {});
+    worst = std::max(worst, sim.max_overlap());
+  }
+  EXPECT_LT(worst, 1e-9);
+  const double e1 = kinetic(sim);
+  EXPECT_LT(std::abs(e1 - e0) / e0, 1e-11) << "e0 " << e0 << " e1 " << e1;
+  copy.run_until(t, {});
+  EXPECT_GT(t, t_clone);
+  EXPECT_EQ(copy.diagnostics().collisions, sim.diagnostics().collisions);
+  EXPECT_EQ(kinetic(copy), e1);
+}
+
 TEST(Simulation, ElasticClosedBoxUnderGravityConservesTotalEnergy) {
   SceneDesc s;
   s.n = 300;
