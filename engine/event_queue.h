@@ -216,6 +216,8 @@ class EventQueue {
     }
   }
 
+  // (The 31-bit stamp wraps, which is safe: a superseded entry is dropped
+  // within one turn of the ring, ~8 N pushes, far fewer than 2^31.)
   void far_push(std::uint32_t key, double time) {
     const std::int64_t b = bucket(time);
     stamp_ = (stamp_ + 1) & (kFarBit - 1);
