@@ -21,7 +21,7 @@
 #include <vector>
 
 #include "core/error.h"
-#include "engine/aligned_allocator.h"
+#include "engine/counted_blocks.h"
 
 namespace hopperflow::engine {
 
@@ -85,23 +85,15 @@ class CellGrid {
 
  private:
   std::size_t base(int cell) const { return static_cast<std::size_t>(cell) * block_; }
-  void grow() {
-    const std::uint32_t old = block_;
-    block_ *= 2;
-    Words w(words_.size() / old * block_, 0);
-    for (std::size_t c = 0; c < words_.size() / old; ++c)
-      for (std::uint32_t k = 0; k <= words_[c * old]; ++k) w[c * block_ + k] = words_[c * old + k];
-    words_.swap(w);
-  }
+  void grow() { double_blocks(words_, block_); }
 
   double width_ = 0, height_ = 0;
   bool periodic_x_ = false, periodic_y_ = false;
   int nx_ = 1, ny_ = 1;
   double cw_ = 1, ch_ = 1;
   std::uint32_t block_ = 8;
-  using Words = std::vector<std::uint32_t, AlignedAllocator<std::uint32_t>>;
-  Words words_;
-  Words slot_of_;
+  CountedWords words_;  // one counted block per cell (counted_blocks.h)
+  std::vector<std::uint32_t, AlignedAllocator<std::uint32_t>> slot_of_;  // a disk's place in its cell
 };
 
 }  // namespace hopperflow::engine

@@ -223,11 +223,13 @@ class EventQueue {
     stamp_ = (stamp_ + 1) & (kFarBit - 1);
     pos_[key] = kFarBit | stamp_;
     const Far f{time, key, stamp_};
-    if (b < ring_end()) {
-      append(ring_[static_cast<std::size_t>(b) & (ring_.size() - 1)], f);
-    } else {
-      overflow_.push_back(f);
-    }
+    if (!into_ring(f, b)) overflow_.push_back(f);
+  }
+  // Files f (in bucket b) into the ring if the ring reaches that far; false if not.
+  bool into_ring(const Far& f, std::int64_t b) {
+    if (b >= ring_end()) return false;
+    append(ring_[static_cast<std::size_t>(b) & (ring_.size() - 1)], f);
+    return true;
   }
 
   // A bucket is a chain of chunks from one pool. A migrated bucket's chunks
@@ -276,13 +278,7 @@ class EventQueue {
   void redistribute() {
     std::size_t kept = 0;
     for (const Far& f : overflow_) {
-      if (!valid(f)) continue;
-      const std::int64_t b = bucket(f.time);
-      if (b < ring_end()) {
-        append(ring_[static_cast<std::size_t>(b) & (ring_.size() - 1)], f);
-      } else {
-        overflow_[kept++] = f;
-      }
+      if (valid(f) && !into_ring(f, bucket(f.time))) overflow_[kept++] = f;
     }
     overflow_.resize(kept);
   }

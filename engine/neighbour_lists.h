@@ -19,7 +19,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "engine/aligned_allocator.h"
+#include "engine/counted_blocks.h"
 
 namespace hopperflow::engine {
 
@@ -138,19 +138,11 @@ class NeighbourLists {
     words_[base(i) + ++n] = e;
   }
   // Rare (the block starts above the packing bound for a thin box): double it.
-  void grow() {
-    const std::uint32_t old = block_;
-    block_ *= 2;
-    Words w(disks_ * block_, 0);
-    for (std::size_t i = 0; i < disks_; ++i)
-      for (std::uint32_t k = 0; k <= words_[i * old]; ++k) w[i * block_ + k] = words_[i * old + k];
-    words_.swap(w);
-  }
+  void grow() { double_blocks(words_, block_); }
 
-  using Words = std::vector<std::uint32_t, AlignedAllocator<std::uint32_t>>;
   std::uint32_t block_ = 16;
   std::size_t disks_ = 0;
-  Words words_;
+  CountedWords words_;
 };
 
 }  // namespace hopperflow::engine

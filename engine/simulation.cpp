@@ -681,8 +681,9 @@ std::uint32_t SimulationImpl::collect_box_neighbours(std::uint32_t i) {
   // one before the first is tested, so that they overlap (gas N = 1e5 +6-9 %).
   if (pipeline_prefetch_)
     for (int q = 0; q < st.n; ++q) {
-      const std::uint32_t* members = grid_.begin(cell + st.delta[q]);
-      for (std::uint32_t k = 0, c = grid_.count(cell + st.delta[q]); k < c; ++k) __builtin_prefetch(&boxes_[members[k]]);
+      const int c = cell + st.delta[q];
+      const std::uint32_t* members = grid_.begin(c);
+      for (std::uint32_t k = 0, m = grid_.count(c); k < m; ++k) __builtin_prefetch(&boxes_[members[k]]);
     }
   std::uint32_t n = 0;
   for (int q = 0; q < st.n; ++q) {

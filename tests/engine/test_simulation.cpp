@@ -41,6 +41,17 @@ SceneDesc small_disks(std::int64_t n, double duration, double tau) {
   return s;
 }
 
+// Runs sim in steps of dt (t: the time reached, updated) until it has made
+// `collisions` collisions in all; returns the worst overlap seen after a step.
+double run_to_collisions(Simulation& sim, std::uint64_t collisions, double dt, double& t) {
+  double worst = -1;
+  while (sim.diagnostics().collisions < collisions) {
+    sim.run_until(t += dt, {});
+    worst = std::max(worst, sim.max_overlap());
+  }
+  return worst;
+}
+
 }  // namespace
 
 TEST(Simulation, ElasticGasConservesEnergyAndMomentum) {
@@ -49,11 +60,8 @@ TEST(Simulation, ElasticGasConservesEnergyAndMomentum) {
   SceneDesc s = elastic_gas(3000, 0.70, 1e9);
   Simulation sim(s);
   const double e0 = kinetic(sim);
-  double t = 0, worst = -1;
-  while (sim.diagnostics().collisions < 1'000'000) {
-    sim.run_until(t += 0.5, {});
-    worst = std::max(worst, sim.max_overlap());
-  }
+  double t = 0;
+  const double worst = run_to_collisions(sim, 1'000'000, 0.5, t);
   EXPECT_LT(worst, 1e-9);
   const double e1 = kinetic(sim);
   EXPECT_LT(std::abs(e1 - e0) / e0, 1e-11) << "e0 " << e0 << " e1 " << e1;
@@ -69,17 +77,11 @@ TEST(Simulation, LargeGasWithTheHorizonQueueConservesEnergyAndClonesExactly) {
   SceneDesc s = elastic_gas(20000, 0.70, 1e9);
   Simulation sim(s);
   const double e0 = kinetic(sim);
-  double t = 0, worst = -1;
-  while (sim.diagnostics().collisions < 600'000) {
-    sim.run_until(t += 0.1, {});
-    worst = std::max(worst, sim.max_overlap());
-  }
+  double t = 0;
+  double worst = run_to_collisions(sim, 600'000, 0.1, t);
   Simulation copy = sim.clone();
   const double t_clone = t;
-  while (sim.diagnostics().collisions < 1'500'000) {
-    sim.run_until(t += 0.1, {});
-    worst = std::max(worst, sim.max_overlap());
-  }
+  worst = std::max(worst, run_to_collisions(sim, 1'500'000, 0.1, t));
   EXPECT_LT(worst, 1e-9);
   const double e1 = kinetic(sim);
   EXPECT_LT(std::abs(e1 - e0) / e0, 1e-11) << "e0 " << e0 << " e1 " << e1;
