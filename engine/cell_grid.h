@@ -36,7 +36,7 @@ class CellGrid {
     ch_ = height / ny_;
     // A block holds the count and at least the mean occupancy + 4 members
     // (8 words, 7 members, for the gas and the hopper, where no cell was
-    // seen to hold more than 6); growing keeps every cell's order, so when
+    // seen to outgrow them); growing keeps every cell's order, so when
     // it happens changes nothing but memory.
     const std::size_t cells = static_cast<std::size_t>(nx_) * ny_;
     const double mean = static_cast<double>(disks) / static_cast<double>(cells);
