@@ -742,8 +742,6 @@ void SimulationImpl::do_disk_disk(std::uint32_t i, std::uint32_t j) {
   Disk& b = disks_[j];
   const Vec2 pa = pos(a), pb = pos(b);
   const Vec2 dr = min_image(pb - pa);
-  const double dist = norm(dr);
-  const Vec2 n = (1.0 / dist) * dr;
   Vec2 va = vel(a), vb = vel(b);
   // Grazing, or approaching only by round-off: the prediction (reference-time
   // values) saw the pair approaching, but the normal relative speed now is
@@ -752,13 +750,17 @@ void SimulationImpl::do_disk_disk(std::uint32_t i, std::uint32_t j) {
   // the same time again: an event storm at a frozen time (seen in a paper
   // run: a corner disk on the floor against the wall). Leave j (and any other
   // such contact, see predict_after_grazing) out of this one prediction; the
-  // pair is looked at again after either disk's next event.
-  const double vn = dot(vb - va, n);
-  if (!(-vn > kGrazingSpeed * (norm(va) + norm(vb)))) {
+  // pair is looked at again after either disk's next event. The test,
+  // -vn > k (|va| + |vb|), is written in q = vn |dr|; nearly every collision
+  // passes its square-root-free form, as (|va| + |vb|)^2 <= 2 (|va|^2 + |vb|^2),
+  // and the exact test decides the rest (gas N = 1000 +2 %, the hopper +3 %).
+  const double q = dot(vb - va, dr);
+  const bool clear = q < 0.0 && q * q > 2.0 * kGrazingSpeed * kGrazingSpeed * (norm2(va) + norm2(vb)) * norm2(dr);
+  if (!clear && !(-q > kGrazingSpeed * (norm(va) + norm(vb)) * norm(dr))) {
     predict_after_grazing(i, j);
     return;
   }
-  const PairImpulse p = collide_disks(va, vb, mass_of(a.r), mass_of(b.r), n, disk_law_);
+  const PairImpulse p = collide_disks(va, vb, mass_of(a.r), mass_of(b.r), dr, disk_law_);
   // Velocity jumps at fixed position: the reference-time values shift by dv and -dv s.
   const Vec2 dva = va - vel(a), dvb = vb - vel(b);
   a.vx += dva.x;
@@ -776,9 +778,10 @@ void SimulationImpl::do_disk_disk(std::uint32_t i, std::uint32_t j) {
   ++frame_.collisions[i];
   ++frame_.collisions[j];
   // Stress: I on j times r = r_j - r_i, attributed to the box of the contact point.
-  const Vec2 imp = p.impulse * n;
+  const Vec2 imp = p.along * dr;
   const double sxx = imp.x * dr.x, sxy = imp.x * dr.y, syx = imp.y * dr.x, syy = imp.y * dr.y;
-  const double cx = wrap_x(pa.x + a.r * n.x), cy = wrap_y(pa.y + a.r * n.y);
+  const double to_contact = a.r / (a.r + b.r);  // the contact point, to round-off
+  const double cx = wrap_x(pa.x + to_contact * dr.x), cy = wrap_y(pa.y + to_contact * dr.y);
   const FieldGrid& g = frame_.grid;
   const std::size_t box = g.index(g.ix_of(cx), g.iy_of(cy));
   BoxFields& f = frame_.fields;

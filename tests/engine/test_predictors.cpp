@@ -398,39 +398,59 @@ TEST(CollisionRules, DiskDiskConservesMomentumAndScalesNormalPart) {
     const double mi = rng.uniform(0.5, 2), mj = rng.uniform(0.5, 2);
     const double a = rng.uniform(0, 2 * M_PI);
     const Vec2 n{std::cos(a), std::sin(a)};
+    const Vec2 dr = rng.uniform(0.5, 2) * n;  // the rule takes the centre line of any length
     Vec2 vi{rng.uniform(-1, 1), rng.uniform(-1, 1)}, vj{rng.uniform(-1, 1), rng.uniform(-1, 1)};
     const double vn = dot(vj - vi, n);
     if (vn >= 0) continue;
     const Vec2 p0 = mi * vi + mj * vj;
     const double vt = cross(n, vj - vi);
     Vec2 ai = vi, aj = vj;
-    const PairImpulse imp = collide_disks(ai, aj, mi, mj, n, law);
+    const PairImpulse imp = collide_disks(ai, aj, mi, mj, dr, law);
     const Vec2 p1 = mi * ai + mj * aj;
     EXPECT_NEAR(p1.x, p0.x, 1e-14);
     EXPECT_NEAR(p1.y, p0.y, 1e-14);
     const double e = -vn < law.u_cut ? 1.0 : law.restitution;
     EXPECT_NEAR(dot(aj - ai, n), -e * vn, 1e-14);
     EXPECT_NEAR(cross(n, aj - ai), vt, 1e-14);  // tangential part untouched
-    EXPECT_NEAR(imp.impulse, mj * dot(aj - vj, n), 1e-14);
+    // The impulse on j, along * dr, is j's momentum change.
+    EXPECT_NEAR(imp.along * dr.x, mj * (aj.x - vj.x), 1e-14);
+    EXPECT_NEAR(imp.along * dr.y, mj * (aj.y - vj.y), 1e-14);
   }
+}
+
+TEST(CollisionRules, DiskDiskDoesNotDependOnTheLengthOfTheCentreLine) {
+  const ContactLaw law{0.7, 1e-3, 1.0, 0.0};
+  const Vec2 vi0{0.3, -0.2}, vj0{-0.9, 0.4};
+  const Vec2 n{0.6, 0.8};
+  Vec2 ai = vi0, aj = vj0, bi = vi0, bj = vj0;
+  collide_disks(ai, aj, 1.0, 2.5, n, law);
+  collide_disks(bi, bj, 1.0, 2.5, 1.7 * n, law);
+  EXPECT_NEAR(ai.x, bi.x, 1e-15);
+  EXPECT_NEAR(ai.y, bi.y, 1e-15);
+  EXPECT_NEAR(aj.x, bj.x, 1e-15);
+  EXPECT_NEAR(aj.y, bj.y, 1e-15);
+  // Known answer: vn = (vj - vi).n = -0.24, impulse (1 + e) 0.24 mi mj / (mi + mj) along n.
+  const double J = 1.7 * 0.24 * 2.5 / 3.5;
+  EXPECT_NEAR(aj.x, vj0.x + J / 2.5 * n.x, 1e-15);
+  EXPECT_NEAR(ai.y, vi0.y - J * n.y, 1e-15);
 }
 
 TEST(CollisionRules, UcutMakesSlowCollisionsElastic) {
   const ContactLaw law{0.5, 1e-3, 1.0, 0.0};
   Vec2 vi{0, 0}, vj{-5e-4, 0.3};
-  const PairImpulse p = collide_disks(vi, vj, 1.0, 1.0, {1, 0}, law);
+  const PairImpulse p = collide_disks(vi, vj, 1.0, 1.0, {3, 0}, law);
   EXPECT_TRUE(p.elastic);
   EXPECT_NEAR(vj.x - vi.x, 5e-4, 1e-18);
   EXPECT_EQ(vj.y, 0.3);
   Vec2 wi{0, 0}, wj{-2e-3, 0};
-  collide_disks(wi, wj, 1.0, 1.0, {1, 0}, law);
+  EXPECT_FALSE(collide_disks(wi, wj, 1.0, 1.0, {0.5, 0}, law).elastic);
   EXPECT_NEAR(wj.x - wi.x, 1e-3, 1e-18);  // 0.5 * 2e-3
 }
 
 TEST(CollisionRules, RecedingPairUntouched) {
   Vec2 vi{0, 0}, vj{1, 0};
   const PairImpulse p = collide_disks(vi, vj, 1.0, 1.0, {1, 0}, {0.8, 1e-3, 1.0, 0.0});
-  EXPECT_EQ(p.impulse, 0.0);
+  EXPECT_EQ(p.along, 0.0);
   EXPECT_EQ(vj.x, 1.0);
 }
 
