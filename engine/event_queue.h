@@ -7,16 +7,16 @@
 // re-prediction simply overwrites its entry.
 //
 // Two modes, fixed by reset():
-// - plain: an indexed 4-ary min-heap of all keys (every system below 2^16
-//   disks; the heap then fits in L2 and nothing beats it, README).
+// - plain: an indexed 4-ary min-heap of all keys (the engine uses it below
+//   512 disks, where the whole heap sits in L1; simulation.cpp).
 // - horizon (`horizon_target` > 0): only the near future is in the heap —
 //   the keys whose time falls before the horizon, a bucket boundary. Later
 //   times go unsorted into a ring of time buckets (width w: bucket b holds
 //   times t with trunc(t / w) = b) and an overflow list beyond the ring;
 //   when the heap runs empty, the next bucket moves into it. The heap then
 //   holds ~`horizon_target` keys instead of all N, so the root's sift-down
-//   after every event stays in L1/L2 (gas N = 1e5 +7-9 %), and a far key
-//   costs an append. Superseded far entries are left where they are and
+//   after every event is short and stays in L1/L2 (gas N = 1e5 +7-9 %,
+//   N = 1000 +2.5-3 % with 32 keys), and a far key costs an append. Superseded far entries are left where they are and
 //   dropped when their bucket is reached (a far key's pos_ holds a stamp
 //   that only its latest entry carries). The width is tuned after every
 //   full turn of the ring so that a bucket brings ~horizon_target keys.
@@ -49,6 +49,7 @@ class EventQueue {
     for (std::uint32_t k = 0; k < keys; ++k) place(k, {kInf, k});
     n_ = keys;
     target_ = horizon_target;
+    chunk_ = horizon_target <= 4 * kSmallChunk ? kSmallChunk : kChunk;
     horizon_ = horizon_target > 0;
     calibrated_ = false;
     updates_ = migrated_ = turn_advances_ = 0;
@@ -83,7 +84,8 @@ class EventQueue {
   }
 
   bool horizon_mode() const { return horizon_; }
-  std::uint64_t retunes() const { return retunes_; }  // width changes so far (tests)
+  std::uint64_t retunes() const { return retunes_; }    // width changes so far (tests)
+  std::uint64_t releases() const { return releases_; }  // pool shrinks so far (tests)
   std::size_t bytes() const {
     return heap_.capacity() * sizeof(Entry) + pos_.capacity() * sizeof(std::uint32_t) +
            (pool_.capacity() + overflow_.capacity()) * sizeof(Far) +
@@ -99,7 +101,9 @@ class EventQueue {
     double time;
     std::uint32_t key, stamp;
   };
-  static constexpr std::uint32_t kChunk = 64;  // entries of a bucket chunk (1 KiB)
+  // Entries per bucket chunk: 64 (1 KiB) for buckets of ~1000 keys, 16 for
+  // buckets of ~32 (512 bytes), where 1 KiB per bucket would be mostly empty.
+  static constexpr std::uint32_t kChunk = 64, kSmallChunk = 32;
   static constexpr std::uint32_t kNoChunk = 0xFFFFFFFFu;
   struct Bucket {
     std::uint32_t head = kNoChunk, tail = kNoChunk, fill = 0;  // fill: entries in the tail chunk
@@ -237,7 +241,7 @@ class EventQueue {
   // cache; per-bucket vectors kept the largest size each bucket ever had
   // (~20 N entries at N = 1e5) and were cold when appended to.
   void append(Bucket& b, const Far& f) {
-    if (b.tail == kNoChunk || b.fill == kChunk) {
+    if (b.tail == kNoChunk || b.fill == chunk_) {
       std::uint32_t c;
       if (!free_.empty()) {
         c = free_.back();
@@ -245,22 +249,22 @@ class EventQueue {
       } else {
         c = static_cast<std::uint32_t>(chunk_next_.size());
         chunk_next_.push_back(kNoChunk);
-        pool_.resize(pool_.size() + kChunk);
+        pool_.resize(pool_.size() + chunk_);
       }
       chunk_next_[c] = kNoChunk;
       (b.tail == kNoChunk ? b.head : chunk_next_[b.tail]) = c;
       b.tail = c;
       b.fill = 0;
     }
-    pool_[static_cast<std::size_t>(b.tail) * kChunk + b.fill++] = f;
+    pool_[static_cast<std::size_t>(b.tail) * chunk_ + b.fill++] = f;
     ++ring_entries_;
   }
   // Calls f(entry) for every entry of b, then empties b (its chunks back on the stack).
   template <class F>
   void drain(Bucket& b, F&& f) {
     for (std::uint32_t c = b.head; c != kNoChunk;) {
-      const std::uint32_t n = c == b.tail ? b.fill : kChunk;
-      const Far* e = &pool_[static_cast<std::size_t>(c) * kChunk];
+      const std::uint32_t n = c == b.tail ? b.fill : chunk_;
+      const Far* e = &pool_[static_cast<std::size_t>(c) * chunk_];
       for (std::uint32_t k = 0; k < n; ++k) f(e[k]);
       ring_entries_ -= n;
       migrated_ += n;
@@ -281,6 +285,9 @@ class EventQueue {
       if (valid(f) && !into_ring(f, bucket(f.time))) overflow_[kept++] = f;
     }
     overflow_.resize(kept);
+    // A burst of far times (a hopper filling from rest) must not pin its
+    // peak for the rest of the run.
+    if (overflow_.capacity() > 1024 && overflow_.capacity() > 8 * kept) overflow_.shrink_to_fit();
   }
 
   // The heap ran empty: move buckets into it until it holds something.
@@ -297,6 +304,10 @@ class EventQueue {
         redistribute();
       } else if ((next_ & mask) == 0) {
         if (turn_advances_ >= ring_.size() && retune()) continue;
+        if (mostly_idle_chunks()) {
+          refile(true);
+          continue;
+        }
         redistribute();
       }
       drain(ring_[static_cast<std::size_t>(next_ & mask)], [this](const Far& f) {
@@ -307,9 +318,19 @@ class EventQueue {
     }
   }
 
+  // Over two thirds of the chunks on the free stack (checked once per turn
+  // of the ring): a burst of stale entries, e.g. while a hopper fills from
+  // rest, left a pool far larger than the buckets now need.
+  bool mostly_idle_chunks() const {
+    const std::size_t idle = free_.size(), used = chunk_next_.size() - idle;
+    return idle > 64 && idle > 2 * used;
+  }
+
   // All valid keys re-filed from scratch with the current width: the
-  // earliest bucket goes to the heap, the rest far.
-  void refile() {
+  // earliest bucket goes to the heap, the rest far. `release`: the chunk
+  // pool and the overflow list are freed first and rebuilt at the size
+  // they need now.
+  void refile(bool release = false) {
     std::vector<Entry> all(heap_.begin(), heap_.begin() + n_);
     for (Bucket& b : ring_)
       drain(b, [&](const Far& f) {
@@ -318,6 +339,11 @@ class EventQueue {
     for (const Far& f : overflow_)
       if (valid(f)) all.push_back({f.time, f.key});
     overflow_.clear();
+    if (release) {
+      for (auto* v : {&pool_, &overflow_}) std::vector<Far>().swap(*v);
+      for (auto* v : {&chunk_next_, &free_}) std::vector<std::uint32_t>().swap(*v);
+      ++releases_;
+    }
     ring_entries_ = 0;
     while (n_ > 0) heap_remove(n_ - 1);
     double t0 = kInf;
@@ -373,15 +399,15 @@ class EventQueue {
   }
 
   std::uint32_t keys_ = 0, n_ = 0;  // keys; entries in the heap (all keys in plain mode)
-  std::uint32_t target_ = 0;
+  std::uint32_t target_ = 0, chunk_ = kChunk;
   bool horizon_ = false, calibrated_ = false;
-  std::uint64_t updates_ = 0, migrated_ = 0, turn_advances_ = 0, retunes_ = 0;
+  std::uint64_t updates_ = 0, migrated_ = 0, turn_advances_ = 0, retunes_ = 0, releases_ = 0;
   double inv_width_ = 1.0;
   std::int64_t next_ = kFarBucket;  // the first bucket not yet in the heap: the horizon
   std::uint32_t stamp_ = 0;
   std::size_t ring_entries_ = 0;       // in the ring, stale ones included
   std::vector<Bucket> ring_;  // a power of two of buckets
-  std::vector<Far> pool_;     // the buckets' chunks, kChunk entries each
+  std::vector<Far> pool_;     // the buckets' chunks, chunk_ entries each
   std::vector<std::uint32_t> chunk_next_, free_;  // per chunk: the next in its bucket; chunks not in use
   std::vector<Far> overflow_;
   std::vector<Entry, AlignedAllocator<Entry>> heap_;  // large heaps on huge pages (aligned_allocator.h)

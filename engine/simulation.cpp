@@ -126,13 +126,20 @@ constexpr double kGrazingSpeed = 1e-12;
 // the elastic gas +3-4 % at N = 7e4, +9 % at 1e5, +14 % at 2e5, neutral at
 // 1.6e4-4e4 and -2 to -4 % below, where everything is cached.
 constexpr std::uint32_t kPipelineFrom = 1u << 16;
-// From this many disks on the event queue keeps only the near future in its
-// heap, about kHorizonTarget keys (EventQueue's horizon mode; 1024 and 4096
-// gave the same at N = 1e5). Gas: +4.5 % at N = 8000, +6 % at 16 000, +2-5 %
-// at 40 000, +7-10 % at 1e5; equal at 2500-4000, and -1.5 to -4 % at 1000
-// (targets 32-256), where the whole heap is in L1.
-constexpr std::uint32_t kHorizonFrom = 1u << 13;
-constexpr std::uint32_t kHorizonTarget = 1024;
+// How many keys the event queue keeps in its heap (EventQueue's horizon
+// mode; 0: a plain heap of all N keys). Measured on the gas (Intel Xeon,
+// 2026-12-15, ninth session): the whole heap is in L1 below ~500 disks, and
+// a plain heap is fastest there (-2.5 % with 32 keys at N = 300). From 512
+// disks on a heap of ~32 keys with the rest in time buckets is faster: +2.5-3 %
+// at N = 1000 (the hopper +1.5 %), +5-7 % at 2000-4000, +10 % at 8000 — the
+// root's sift-down after every event descends 2 levels instead of 5-7,
+// with its data-random branches. From 2^13 disks on, 256-1024 keys are best
+// (32 lost 1-2 % at 16 000); 1024 and 4096 gave the same at N = 1e5.
+constexpr std::uint32_t kSmallHorizonFrom = 512, kSmallHorizonTarget = 32;
+constexpr std::uint32_t kLargeHorizonFrom = 1u << 13, kLargeHorizonTarget = 1024;
+constexpr std::uint32_t horizon_target(std::size_t n) {
+  return n >= kLargeHorizonFrom ? kLargeHorizonTarget : (n >= kSmallHorizonFrom ? kSmallHorizonTarget : 0);
+}
 constexpr double kRebaseInterval = 1.0;  // longest s = t - t_ref between re-basings
 constexpr double kReinsertRetry = 0.01;  // time until a blocked re-insertion is retried
 constexpr int kReinsertAttempts = 100;
@@ -453,7 +460,7 @@ SimulationImpl::SimulationImpl(const SceneDesc& scene)
   tick_key_ = static_cast<std::uint32_t>(n);
   pipeline_prefetch_ = n >= kPipelineFrom;
   // Beyond the L1/L2 caches only the near future is kept in the heap (event_queue.h).
-  queue_.reset(static_cast<std::uint32_t>(n) + 1, n >= kHorizonFrom ? kHorizonTarget : 0);
+  queue_.reset(static_cast<std::uint32_t>(n) + 1, horizon_target(n));
   for (std::uint32_t i = 0; i < n; ++i) predict(i);
 
   frame_.grid = FieldGrid::make(s.field_box, width_, height_);

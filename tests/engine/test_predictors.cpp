@@ -308,7 +308,7 @@ TEST(EventQueue, LargeHeapMatchesSortingUnderUpdates) {
   }
 }
 
-// Horizon mode (large systems): only the near future in the heap, later
+// Horizon mode (from 512 disks on): only the near future in the heap, later
 // times in a ring of buckets and an overflow list. Driven like the engine
 // (pop the earliest and push it later, move other keys either way, some to
 // +inf) with a tiny target, so that buckets, the overflow, jumps over empty
@@ -354,6 +354,46 @@ TEST(EventQueue, HorizonModeMatchesSortingUnderUpdates) {
     q.update(q.top_key(), kNever);
   }
   EXPECT_EQ(q.top_time(), kNever);
+}
+
+// A burst of updates (many keys re-timed per event, as while a hopper fills
+// from rest) leaves superseded entries in the buckets and grows the chunk
+// pool; once the burst is over and its buckets are drained, the queue must
+// give the idle chunks back, and keep the exact order throughout.
+TEST(EventQueue, HorizonModeReleasesTheChunksOfABurst) {
+  Rng rng(23);
+  const std::uint32_t n = 2000;
+  EventQueue q(n, 32);
+  std::set<std::pair<double, std::uint32_t>> sorted;
+  std::vector<double> ref(n, kNever);
+  auto set = [&](std::uint32_t k, double t) {
+    sorted.erase({ref[k], k});
+    ref[k] = t;
+    sorted.insert({t, k});
+    q.update(k, t);
+  };
+  for (int pass = 0; pass < 2; ++pass)  // 2 N updates: calibrated
+    for (std::uint32_t k = 0; k < n; ++k) set(k, rng.uniform(0, 1));
+  ASSERT_TRUE(q.horizon_mode());
+  const std::size_t calm = q.bytes();
+  double now = 0;
+  std::size_t peak = 0;
+  for (int step = 0; step < 120000; ++step) {
+    const bool burst = step < 20000;
+    const auto [t, k] = *sorted.begin();
+    ASSERT_EQ(q.top_time(), t) << "step " << step;
+    ASSERT_EQ(ref[q.top_key()], t) << "step " << step;
+    now = t;
+    set(q.top_key(), now + rng.uniform(0, 2));
+    for (int m = 0; m < (burst ? 40 : 1); ++m)
+      set(static_cast<std::uint32_t>(rng.below(n)), now + rng.uniform(0, 2));
+    if (burst) peak = std::max(peak, q.bytes());
+  }
+  // The burst's stale entries, ~20 per key, took 1.7 MB; the calm flow after
+  // it needs ~0.3 MB (a chunk for each of the ~1/4 of the buckets in use).
+  EXPECT_GT(peak, calm + 1'000'000u);
+  EXPECT_GE(q.releases(), 1u);
+  EXPECT_LT(q.bytes(), peak / 4) << "peak " << peak << " calm " << calm;
 }
 
 // Too few keys to calibrate buckets on (fewer than twice the target): the

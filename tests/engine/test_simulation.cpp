@@ -69,26 +69,31 @@ TEST(Simulation, ElasticGasConservesEnergyAndMomentum) {
   EXPECT_LT(sim.max_overlap(), 1e-9);
 }
 
-// From 2^13 disks on the event queue keeps only the near future in its heap
-// (horizon mode: time buckets behind it). A large elastic gas must still
-// conserve energy without overlaps, and a clone taken mid-run, with its
-// buckets half full, must continue bit for bit like the original.
-TEST(Simulation, LargeGasWithTheHorizonQueueConservesEnergyAndClonesExactly) {
-  SceneDesc s = elastic_gas(20000, 0.70, 1e9);
-  Simulation sim(s);
-  const double e0 = kinetic(sim);
-  double t = 0;
-  double worst = run_to_collisions(sim, 600'000, 0.1, t);
-  Simulation copy = sim.clone();
-  const double t_clone = t;
-  worst = std::max(worst, run_to_collisions(sim, 1'500'000, 0.1, t));
-  EXPECT_LT(worst, 1e-9);
-  const double e1 = kinetic(sim);
-  EXPECT_LT(std::abs(e1 - e0) / e0, 1e-11) << "e0 " << e0 << " e1 " << e1;
-  copy.run_until(t, {});
-  EXPECT_GT(t, t_clone);
-  EXPECT_EQ(copy.diagnostics().collisions, sim.diagnostics().collisions);
-  EXPECT_EQ(kinetic(copy), e1);
+// From 512 disks on the event queue keeps only the near future in its heap
+// (horizon mode: time buckets behind it; ~32 keys in the heap below 2^13
+// disks, ~1024 from there on). An elastic gas must still conserve energy
+// without overlaps, and a clone taken mid-run, with its buckets half full,
+// must continue bit for bit like the original.
+TEST(Simulation, GasesWithTheHorizonQueueConserveEnergyAndCloneExactly) {
+  for (const std::int64_t n : {1000, 20000}) {
+    SCOPED_TRACE(n);
+    SceneDesc s = elastic_gas(n, 0.70, 1e9);
+    Simulation sim(s);
+    const double e0 = kinetic(sim);
+    double t = 0;
+    const double dt = n < 10000 ? 2.0 : 0.1;
+    double worst = run_to_collisions(sim, 600'000, dt, t);
+    Simulation copy = sim.clone();
+    const double t_clone = t;
+    worst = std::max(worst, run_to_collisions(sim, 1'500'000, dt, t));
+    EXPECT_LT(worst, 1e-9);
+    const double e1 = kinetic(sim);
+    EXPECT_LT(std::abs(e1 - e0) / e0, 1e-11) << "e0 " << e0 << " e1 " << e1;
+    copy.run_until(t, {});
+    EXPECT_GT(t, t_clone);
+    EXPECT_EQ(copy.diagnostics().collisions, sim.diagnostics().collisions);
+    EXPECT_EQ(kinetic(copy), e1);
+  }
 }
 
 TEST(Simulation, ElasticClosedBoxUnderGravityConservesTotalEnergy) {
