@@ -16,10 +16,12 @@
 //   when the heap runs empty, the next bucket moves into it. The heap then
 //   holds ~`horizon_target` keys instead of all N, so the root's sift-down
 //   after every event is short and stays in L1/L2 (gas N = 1e5 +7-9 %,
-//   N = 1000 +2.5-3 % with 32 keys), and a far key costs an append. Superseded far entries are left where they are and
-//   dropped when their bucket is reached (a far key's pos_ holds a stamp
-//   that only its latest entry carries). The width is tuned after every
-//   full turn of the ring so that a bucket brings ~horizon_target keys.
+//   N = 1000 +2.5-3 % with 32 keys), and a far key costs an append.
+//   Superseded far entries are left where they are and dropped when their
+//   bucket is reached (a far key's pos_ holds a stamp that only its latest
+//   entry carries). The width is tuned after every full turn of the ring so
+//   that a bucket brings ~horizon_target keys, and a chunk pool left mostly
+//   idle by a burst of such entries is given back.
 //   Exact order is kept: trunc(t / w) is monotone in t, so every heap time
 //   is below every far time.
 //
@@ -101,8 +103,9 @@ class EventQueue {
     double time;
     std::uint32_t key, stamp;
   };
-  // Entries per bucket chunk: 64 (1 KiB) for buckets of ~1000 keys, 16 for
-  // buckets of ~32 (512 bytes), where 1 KiB per bucket would be mostly empty.
+  // Entries per bucket chunk: 64 (1 KiB) for buckets of ~1000 keys, 32 (512
+  // bytes) for targets up to 128 keys, where 1 KiB per bucket would be
+  // mostly empty (the N = 1000 hopper: 671 -> 635 bytes per disk).
   static constexpr std::uint32_t kChunk = 64, kSmallChunk = 32;
   static constexpr std::uint32_t kNoChunk = 0xFFFFFFFFu;
   struct Bucket {

@@ -459,7 +459,7 @@ SimulationImpl::SimulationImpl(const SceneDesc& scene)
   relink_all();
   tick_key_ = static_cast<std::uint32_t>(n);
   pipeline_prefetch_ = n >= kPipelineFrom;
-  // Beyond the L1/L2 caches only the near future is kept in the heap (event_queue.h).
+  // From 512 disks on only the near future is kept in the heap (event_queue.h).
   queue_.reset(static_cast<std::uint32_t>(n) + 1, horizon_target(n));
   for (std::uint32_t i = 0; i < n; ++i) predict(i);
 
