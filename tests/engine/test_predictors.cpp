@@ -308,6 +308,29 @@ TEST(EventQueue, LargeHeapMatchesSortingUnderUpdates) {
   }
 }
 
+// A queue driven together with a sorted reference of the same (time, key)
+// pairs: `set` updates both, `check` asserts the queue's top is the
+// reference's earliest.
+struct QueueWithReference {
+  EventQueue q;
+  std::set<std::pair<double, std::uint32_t>> sorted;
+  std::vector<double> ref;
+  QueueWithReference(std::uint32_t n, std::uint32_t horizon_target) : q(n, horizon_target), ref(n, kNever) {}
+  void set(std::uint32_t k, double t) {
+    sorted.erase({ref[k], k});
+    ref[k] = t;
+    sorted.insert({t, k});
+    q.update(k, t);
+  }
+  // The earliest time, after checking that the queue's top agrees with it.
+  double check(int step) const {
+    const double t = sorted.begin()->first;
+    EXPECT_EQ(q.top_time(), t) << "step " << step;
+    EXPECT_EQ(ref[q.top_key()], t) << "step " << step;
+    return t;
+  }
+};
+
 // Horizon mode (from 512 disks on): only the near future in the heap, later
 // times in a ring of buckets and an overflow list. Driven like the engine
 // (pop the earliest and push it later, move other keys either way, some to
@@ -317,41 +340,33 @@ TEST(EventQueue, LargeHeapMatchesSortingUnderUpdates) {
 TEST(EventQueue, HorizonModeMatchesSortingUnderUpdates) {
   Rng rng(17);
   const std::uint32_t n = 3000;
-  EventQueue q(n, 8);
-  std::set<std::pair<double, std::uint32_t>> sorted;
-  std::vector<double> ref(n, kNever);
-  auto set = [&](std::uint32_t k, double t) {
-    sorted.erase({ref[k], k});
-    ref[k] = t;
-    sorted.insert({t, k});
-    q.update(k, t);
-  };
-  for (std::uint32_t k = 0; k < n; ++k) set(k, rng.uniform(0, 1));
+  QueueWithReference w(n, 8);
+  const EventQueue& q = w.q;
+  for (std::uint32_t k = 0; k < n; ++k) w.set(k, rng.uniform(0, 1));
   double now = 0, scale = 1;
   for (int step = 0; step < 300000; ++step) {
     if (step == 100000) scale = 0.01;  // events 100x denser: the width must re-tune
     if (step == 200000) scale = 5.0;   // and sparser again
-    const auto [t, k] = *sorted.begin();
-    ASSERT_EQ(q.top_time(), t) << "step " << step;
-    ASSERT_EQ(ref[q.top_key()], t) << "step " << step;
+    const double t = w.check(step);
+    if (::testing::Test::HasFailure()) return;
     ASSERT_GE(t, now);
     now = t;
     const std::uint32_t top = q.top_key();
     // The popped key: usually soon, sometimes far beyond the ring, sometimes never.
     const double u = rng.uniform();
-    set(top, u < 0.02 ? kNever : now + scale * (u < 0.05 ? 50.0 * rng.uniform() : rng.uniform()));
+    w.set(top, u < 0.02 ? kNever : now + scale * (u < 0.05 ? 50.0 * rng.uniform() : rng.uniform()));
     const auto other = static_cast<std::uint32_t>(rng.below(n));
-    if (ref[other] < kNever || rng.uniform() < 0.5) set(other, now + scale * rng.uniform(0, 2));
-    if (step % 1000 == 0) set(static_cast<std::uint32_t>(rng.below(n)), now);  // a tie with the top
+    if (w.ref[other] < kNever || rng.uniform() < 0.5) w.set(other, now + scale * rng.uniform(0, 2));
+    if (step % 1000 == 0) w.set(static_cast<std::uint32_t>(rng.below(n)), now);  // a tie with the top
   }
   EXPECT_TRUE(q.horizon_mode());
   EXPECT_GE(q.retunes(), 2u);
   // Draining in order reproduces the sorted times, then only +inf is left.
-  for (const auto& [t, k] : std::vector<std::pair<double, std::uint32_t>>(sorted.begin(), sorted.end())) {
+  for (const auto& [t, k] : std::vector<std::pair<double, std::uint32_t>>(w.sorted.begin(), w.sorted.end())) {
     if (t == kNever) break;
     ASSERT_EQ(q.top_time(), t);
-    ASSERT_EQ(ref[q.top_key()], t);
-    q.update(q.top_key(), kNever);
+    ASSERT_EQ(w.ref[q.top_key()], t);
+    w.q.update(q.top_key(), kNever);
   }
   EXPECT_EQ(q.top_time(), kNever);
 }
@@ -363,30 +378,20 @@ TEST(EventQueue, HorizonModeMatchesSortingUnderUpdates) {
 TEST(EventQueue, HorizonModeReleasesTheChunksOfABurst) {
   Rng rng(23);
   const std::uint32_t n = 2000;
-  EventQueue q(n, 32);
-  std::set<std::pair<double, std::uint32_t>> sorted;
-  std::vector<double> ref(n, kNever);
-  auto set = [&](std::uint32_t k, double t) {
-    sorted.erase({ref[k], k});
-    ref[k] = t;
-    sorted.insert({t, k});
-    q.update(k, t);
-  };
+  QueueWithReference w(n, 32);
+  const EventQueue& q = w.q;
   for (int pass = 0; pass < 2; ++pass)  // 2 N updates: calibrated
-    for (std::uint32_t k = 0; k < n; ++k) set(k, rng.uniform(0, 1));
+    for (std::uint32_t k = 0; k < n; ++k) w.set(k, rng.uniform(0, 1));
   ASSERT_TRUE(q.horizon_mode());
   const std::size_t calm = q.bytes();
-  double now = 0;
   std::size_t peak = 0;
   for (int step = 0; step < 120000; ++step) {
     const bool burst = step < 20000;
-    const auto [t, k] = *sorted.begin();
-    ASSERT_EQ(q.top_time(), t) << "step " << step;
-    ASSERT_EQ(ref[q.top_key()], t) << "step " << step;
-    now = t;
-    set(q.top_key(), now + rng.uniform(0, 2));
+    const double now = w.check(step);
+    if (::testing::Test::HasFailure()) return;
+    w.set(q.top_key(), now + rng.uniform(0, 2));
     for (int m = 0; m < (burst ? 40 : 1); ++m)
-      set(static_cast<std::uint32_t>(rng.below(n)), now + rng.uniform(0, 2));
+      w.set(static_cast<std::uint32_t>(rng.below(n)), now + rng.uniform(0, 2));
     if (burst) peak = std::max(peak, q.bytes());
   }
   // The burst's stale entries, ~20 per key, took 1.7 MB; the calm flow after
