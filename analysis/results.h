@@ -2,7 +2,8 @@
 // analysis results — plain data holding everything `hopper analyze`, the CSV
 // tables, summary.json and the figures need (paper §III). No behaviour here
 // beyond small lookups; the numbers are made by analyze_run / analyze_sweep
-// (analysis/analyze.h).
+// (declared at the end of this file, defined in analysis/run_analysis.cpp and
+// analysis/sweep.cpp).
 //
 // Conventions used throughout:
 //  * times in simulation units sqrt(d/g), lengths in small-disk diameters d,
@@ -148,7 +149,7 @@ struct ChainStats {
   double mean_size = kNaN;        // mean over chains of size >= 2
   Value largest;                  // mean over windows of the largest chain size (error: std err)
   std::int64_t largest_ever = 0;  // largest chain seen in any window
-  Value stress_fraction;          // fraction of the collisional stress trace carried by chain pairs (see README)
+  Value stress_fraction;          // fraction of the collisional stress trace carried by chain pairs (docs/analysis.md, Chains)
   Value collision_fraction;       // fraction of all disk–disk collisions that are between chain pairs
   Value orientation_deg;          // mean angle between chain axis and the compressive principal axis of the
                                   // window's system stress [deg]; 45 = random, 0 = aligned

@@ -1,6 +1,6 @@
 #pragma once
-// Output of `hopper analyze`: tidy CSV tables and summary.json (README
-// section "analysis" documents every column and key), and a short summary.
+// Output of `hopper analyze`: tidy CSV tables and summary.json (docs/analysis.md
+// documents every column and key), and a short summary.
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>

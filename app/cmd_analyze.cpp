@@ -1,5 +1,5 @@
 // `hopper analyze RUN.h5... -o DIR`: per-run and sweep analysis (paper §III)
-// written as tidy CSV tables and summary.json (README section "analysis").
+// written as tidy CSV tables and summary.json (docs/analysis.md).
 #include <fmt/core.h>
 
 #include <cstdio>

@@ -1,5 +1,5 @@
 // `hopper figures RUN.h5... -o DIR`: PNG panels of the paper's 13 figures,
-// each with a CSV of the plotted numbers (README section "render", Figures).
+// each with a CSV of the plotted numbers (docs/movies-and-figures.md, Figures).
 #include <fmt/core.h>
 
 #include <chrono>

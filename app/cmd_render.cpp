@@ -1,5 +1,5 @@
 // `hopper render RUN.h5 -o flow.mp4 [...]` — a movie of a run file, or with
-// `--frame T` one frame as PNG. See README section "render".
+// `--frame T` one frame as PNG. See docs/movies-and-figures.md.
 #include <fmt/core.h>
 
 #include <unistd.h>

@@ -1,7 +1,7 @@
 #pragma once
 // SceneDesc — a parsed, validated scene as plain data (pbrt style: parse into
-// descriptions first, build objects second). Every member has the default of
-// DESIGN.md / the paper; scenes/README.md documents the TOML key of each one
+// descriptions first, build objects second). Every member defaults to the
+// paper's system (docs/model.md gives the reasons); scenes/README.md documents the TOML key of each one
 // (the key is given in the comment as [table].key) with its unit.
 //
 // Units: small-disk diameter 1, small-disk mass 1, g = 1, time sqrt(d/g).

@@ -1,5 +1,5 @@
 #pragma once
-// Collision rules (velocity updates at contact). Model choices (README, engine):
+// Collision rules (velocity updates at contact). Model choices (docs/model.md):
 //   disk–disk: frictionless; the normal relative velocity is reversed and
 //     scaled by the restitution mu, or by 1 if its magnitude is below u_cut;
 //     the tangential relative velocity is unchanged; momentum is conserved.

@@ -1,5 +1,5 @@
 // The scenes shipped in scenes/ parse, validate, and keep the promises the
-// README makes about them (paper values; the demo's region inside its box).
+// documents make about them (paper values; the demo's region inside its box).
 #include <gtest/gtest.h>
 
 #include <filesystem>
