@@ -30,8 +30,8 @@ inline constexpr std::string_view kSeriesNames[] = {
 // Frames between flushes of buffered data and status (a killed run loses at most this many).
 inline constexpr long kFlushEveryFrames = 50;
 // Target size of one compressed chunk before compression.
-// 64 KiB measured best on a demo run: 16/32/64/256/1024 KiB gave 10.75/10.55/10.47/10.50/14.2 MB
-// and 2.9/3.1/3.3-4.0/7.3-7.7/20 s to write (partial chunks are recompressed at every flush).
+// 64 KiB: the smallest files at a moderate write time, as partial chunks are
+// recompressed at every flush (measurements in docs/run-file.md).
 inline constexpr unsigned long kChunkBytes = 64 * 1024;
 inline constexpr unsigned kDeflateLevel = 4;
 

@@ -290,7 +290,7 @@ class RunWriterImpl {
     pairs_group_ = h5::create_group(file_.get(), layout::kPairs, ctx_);
     pair_step_ = AppendColumn(pairs_group_.get(), "step", H5T_NATIVE_INT64, H5T_STD_I64LE, {}, ctx_);
     pair_offset_ = AppendColumn(pairs_group_.get(), "offset", H5T_NATIVE_INT64, H5T_STD_I64LE, {}, ctx_);
-    // Three columns rather than [rows][3]: shuffle + deflate then packs them 43% smaller.
+    // Three columns rather than [rows][3]: shuffle + deflate then pack them far smaller (docs/run-file.md).
     pair_i_ = AppendColumn(pairs_group_.get(), "i", H5T_NATIVE_UINT32, H5T_STD_U32LE, {}, ctx_);
     pair_j_ = AppendColumn(pairs_group_.get(), "j", H5T_NATIVE_UINT32, H5T_STD_U32LE, {}, ctx_);
     pair_count_ = AppendColumn(pairs_group_.get(), "count", H5T_NATIVE_UINT32, H5T_STD_U32LE, {}, ctx_);

@@ -1,13 +1,13 @@
 # hopperflow::render — off-screen OpenGL (OSMesa/llvmpipe), PNG, FreeType text,
 # colormaps, contours and FFmpeg movies.
 #
-# Two libraries so one area's half-finished file cannot stop the other's tests:
-#   hopperflow::render_base  render/*.cpp (context, image, text, draw, contour, movie);
-#                            core only: it draws Frames/fields handed to it
+# Two libraries, so that drawing does not depend on run files:
+#   hopperflow::render_base  render/*.cpp (context, image, text, draw, contour,
+#                            colormap, video encoder, hopper view); core only:
+#                            it draws Frames/fields handed to it
 #   hopperflow::render       render/plot/*.cpp + render/figures/*.cpp + render/movie/*.cpp
-#                            (run files -> movies), linking render_base, io and analysis
-# Files added under plot/ or figures/ are picked up by the glob without editing
-# this file (CONFIGURE_DEPENDS re-runs the glob at build time).
+#                            (run files -> movies and figures), linking render_base, io and analysis
+# The globs pick up new files (CONFIGURE_DEPENDS re-runs them at build time).
 file(GLOB HOPPER_RENDER_BASE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(hopperflow_render_base STATIC ${HOPPER_RENDER_BASE_SOURCES})
 add_library(hopperflow::render_base ALIAS hopperflow_render_base)

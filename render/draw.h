@@ -67,7 +67,7 @@ class Canvas {
   void clip(Vec2 p0, Vec2 p1);
   void unclip();
 
-  // Issues all pending draw calls.
+  // Submits all pending draw calls.
   void flush();
   // flush() + GlContext::read_pixels().
   Image read();

@@ -1,5 +1,5 @@
 #pragma once
-// Internals of render/figures: one builder per paper figure and the helpers
+// Internals of render/figures: one builder per paper figure and the functions
 // they share (grouping runs by flow rate, averaging curves of an ensemble).
 #include <cmath>
 #include <string>

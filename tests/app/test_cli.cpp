@@ -121,7 +121,7 @@ TEST_F(Cli, InfoSaysWhenNoDiskWasInTheRegion) {
   EXPECT_NE(text.output.find("no disk in the region"), std::string::npos) << text.output;
 }
 
-// bench --json: the contract (a collisions_per_second per scene) and
+// bench --json: its documented contract (a collisions_per_second per scene) and
 // work counters that obey the event loop's bookkeeping — every collision
 // re-predicts both disks, so at least 2 scans and 1 event per collision.
 TEST_F(Cli, BenchJsonReportsRatesAndWorkPerCollision) {
@@ -136,7 +136,7 @@ TEST_F(Cli, BenchJsonReportsRatesAndWorkPerCollision) {
   EXPECT_GT(gas["collisions_per_second"].get<double>(), 0);
   EXPECT_GE(gas["predictions_per_collision"].get<double>(), 2.0);
   EXPECT_GE(gas["events_per_collision"].get<double>(), 1.0);
-  EXPECT_LT(gas["engine_bytes_per_disk"].get<double>(), 1024);  // the memory bound
+  EXPECT_LT(gas["engine_bytes_per_disk"].get<double>(), 1024);  // the 1 KiB per disk memory target
   Result bad = sh("bench --quick --scene gas_1000 --neighbour-box 0.6");
   EXPECT_NE(bad.status, 0);
   EXPECT_NE(bad.output.find("--neighbour-box"), std::string::npos) << bad.output;

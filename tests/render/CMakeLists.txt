@@ -1,6 +1,6 @@
 # Renderer tests. test_*.cpp: the renderer core (render_base); plot_*.cpp and
-# figures_*.cpp: the figure panels (globbed into their own executable so the
-# figures engineer can add files without editing this one).
+# figures_*.cpp: the figure panels, in their own executable linking
+# hopperflow::render (globbed, like the sources they test).
 file(GLOB HOPPER_RENDER_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_executable(test_render ${HOPPER_RENDER_TESTS})
 target_link_libraries(test_render PRIVATE hopperflow::render_base PkgConfig::FFMPEG GTest::gtest_main)

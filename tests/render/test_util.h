@@ -1,5 +1,5 @@
 #pragma once
-// Small helpers shared by the renderer tests.
+// Small functions shared by the renderer tests.
 #include <unistd.h>
 
 #include <filesystem>
