@@ -4,6 +4,8 @@
 file(GLOB HOPPER_RENDER_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_executable(test_render ${HOPPER_RENDER_TESTS})
 target_link_libraries(test_render PRIVATE hopperflow::render_base PkgConfig::FFMPEG GTest::gtest_main)
+# Golden images by absolute path: __FILE__ may be relative (ccache's base_dir).
+target_compile_definitions(test_render PRIVATE HOPPER_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
 # Designated initialisers that leave members at their defaults are the point.
 target_compile_options(test_render PRIVATE -Wno-missing-field-initializers)
 gtest_discover_tests(test_render DISCOVERY_TIMEOUT 60)
@@ -22,5 +24,6 @@ if(HOPPER_FIGURE_TESTS)
   add_executable(test_figures ${HOPPER_FIGURE_TESTS})
   target_link_libraries(test_figures PRIVATE hopperflow::render GTest::gtest_main)
   target_include_directories(test_figures PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(test_figures PRIVATE HOPPER_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
   gtest_discover_tests(test_figures DISCOVERY_TIMEOUT 60)
 endif()

@@ -18,7 +18,7 @@ using namespace hopperflow::render::plot;
 
 namespace {
 
-const fs::path kGoldenDir = fs::path(__FILE__).parent_path() / "golden";
+const fs::path kGoldenDir = fs::path(HOPPER_GOLDEN_DIR);
 
 // Small images keep the goldens small; everything scales with the font.
 RenderOptions small_options() {

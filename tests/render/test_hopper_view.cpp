@@ -159,7 +159,7 @@ TEST(HopperView, GoldenFrame) {
   view.render({.time = 42.25, .position = pos, .radius = radius, .disk_value = value, .grid = &grid, .field = field,
                .chains = links},
               img);
-  const auto golden = std::filesystem::path(__FILE__).parent_path() / "golden" / "hopper_frame.png";
+  const auto golden = std::filesystem::path(HOPPER_GOLDEN_DIR) / "hopper_frame.png";
   if (const char* up = std::getenv("HOPPER_UPDATE_GOLDEN"); up && std::string(up) == "1") write_png(golden, img);
   ASSERT_TRUE(std::filesystem::exists(golden)) << golden << " missing (HOPPER_UPDATE_GOLDEN=1 creates it)";
   const Image want = read_png(golden).image;
