@@ -1,4 +1,4 @@
-// HDF5 helpers for io/ (see h5.h).
+// HDF5 wrappers for io/ (see h5.h).
 #include "io/h5.h"
 
 #include <fmt/core.h>

@@ -1,5 +1,5 @@
 #pragma once
-// Thin RAII and helper layer over the HDF5 C API, private to io/.
+// Thin RAII wrapper layer over the HDF5 C API, private to io/.
 // Every failing HDF5 call becomes a hopperflow::Error naming the file.
 #include <hdf5.h>
 
