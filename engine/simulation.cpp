@@ -28,7 +28,6 @@
 #include <fmt/core.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <emmintrin.h>
 
@@ -43,6 +42,7 @@
 #include "engine/pair_counter.h"
 #include "engine/predictors.h"
 #include "engine/rng.h"
+#include "engine/watchdog.h"
 
 namespace hopperflow::engine {
 
@@ -143,10 +143,6 @@ constexpr std::uint32_t horizon_target(std::size_t n) {
 constexpr double kRebaseInterval = 1.0;  // longest s = t - t_ref between re-basings
 constexpr double kReinsertRetry = 0.01;  // time until a blocked re-insertion is retried
 constexpr int kReinsertAttempts = 100;
-constexpr std::uint64_t kCheckEvery = 4096;          // stop flag, clock
-constexpr std::uint64_t kWatchdogEvery = 1ull << 24;  // sim-time progress check
-constexpr std::int64_t kStormSample = 4 * 4096;        // events recorded to describe a storm
-
 struct StormEvent {
   std::uint32_t key, partner;
   Kind kind;
@@ -351,6 +347,12 @@ class SimulationImpl {
   double whole_stress_[4] = {0, 0, 0, 0};
   std::uint64_t window_collisions_ = 0;
   double ke_start_ = 0, pe_start_ = 0;
+
+  // The watchdog's yardstick: v / d, v the fastest speed the scene's energy
+  // supplies (its kinetic energy now plus a fall across the box), d the
+  // smallest diameter. Set when the state is made or replaced.
+  double natural_rate_ = 0.0;
+  double natural_rate() const;
 };
 
 SimulationImpl::SimulationImpl(const SceneDesc& scene)
@@ -467,6 +469,21 @@ SimulationImpl::SimulationImpl(const SceneDesc& scene)
   frame_.fields.resize(frame_.grid.size());
   start_window();
   schedule_tick();
+  natural_rate_ = natural_rate();
+}
+
+double SimulationImpl::natural_rate() const {
+  double ke = 0, pe = 0, mass = 0, dmin = kNever;
+  for (std::size_t i = 0; i < disks_.size(); ++i) {
+    const Disk& d = disks_[i];
+    dmin = std::min(dmin, 2.0 * d.r);
+    if (waiting(i)) continue;
+    add_energies(d, pos(d), vel(d), ke, pe);
+    mass += mass_of(d.r);
+  }
+  if (!(mass > 0) || !(dmin < kNever)) return 0.0;
+  const double v2 = 2.0 * ke / mass + 2.0 * (std::abs(gx_) * width_ + std::abs(gy_) * height_);
+  return std::sqrt(v2) / dmin;
 }
 
 void SimulationImpl::make_stencils() {
@@ -1042,12 +1059,8 @@ void SimulationImpl::finish_frame() {
 template <bool kPipeline>
 RunStats SimulationImpl::run_loop(double t_end, const Simulation::FrameSink& sink, const std::atomic<bool>* stop,
                                   const Simulation::ProgressSink& progress) {
-  using clock = std::chrono::steady_clock;
-  const auto t0 = clock::now();
-  auto last_progress = t0;
-  std::uint64_t events_at_progress = events_done_;
-  std::uint64_t since_check = 0, since_watchdog = 0;
-  double watchdog_time = now_;
+  Watchdog watchdog(scene_, disks_.size(), natural_rate_, stop, progress, {now_, events_done_, collisions_});
+  std::uint64_t since_check = 0;
   std::int64_t storm_left = 0;
   std::vector<StormEvent> storm;
   RunStats st;
@@ -1055,8 +1068,6 @@ RunStats SimulationImpl::run_loop(double t_end, const Simulation::FrameSink& sin
   std::int64_t frames = 0;
   // Ticks fall on k * tau; let the last one through despite round-off in k * tau.
   const double limit = t_end >= scene_.duration ? std::max(t_end, total_frames_ * tau_) : t_end;
-
-  auto elapsed = [&] { return std::chrono::duration<double>(clock::now() - t0).count(); };
 
   for (;;) {
     const double t = queue_.top_time();
@@ -1073,6 +1084,12 @@ RunStats SimulationImpl::run_loop(double t_end, const Simulation::FrameSink& sin
       ++window_index_;
       start_window();
       schedule_tick();
+      // A frame costs O(N) anyway: stop flag and clock are read at every one,
+      // so a run made mostly of ticks stops within one frame.
+      if (watchdog.check_tick({now_, events_done_, collisions_}) == Watchdog::Verdict::Stop) {
+        st.interrupted = true;
+        break;
+      }
       continue;
     }
     if (s_ > kRebaseInterval) rebase();
@@ -1083,6 +1100,9 @@ RunStats SimulationImpl::run_loop(double t_end, const Simulation::FrameSink& sin
     if constexpr (kPipeline) prefetch_ahead(key);
     const Event ev = disks_[key].event;
     if (storm_left > 0) storm.push_back({key, ev.partner, ev.kind, ev.aux});
+    // Stale and empty events are not counted for the checks below: each one
+    // follows from an executed event (at most one per list entry), so their
+    // number is bounded by the events that are counted.
     switch (ev.kind) {
       case Kind::Disk:
         if (disks_[ev.partner].counter != ev.partner_counter) {
@@ -1106,54 +1126,30 @@ RunStats SimulationImpl::run_loop(double t_end, const Simulation::FrameSink& sin
       if (ov > 1e-8) throw Error(fmt::format("engine: overlap {:g} at t = {} (event {})", ov, now_, events_done_));
     }
 #endif
-    if (++since_check >= kCheckEvery) {
+    if (++since_check >= Watchdog::kCheckEvery) {
       since_check = 0;
-      if (stop && stop->load(std::memory_order_relaxed)) {
+      const Watchdog::Reading now{now_, events_done_, collisions_};
+      const Watchdog::Verdict verdict = watchdog.check(now);
+      if (verdict == Watchdog::Verdict::Stop) {
         st.interrupted = true;
-        st.stop_reason = "stop requested";
         break;
       }
-      const auto wall = clock::now();
-      const double secs = std::chrono::duration<double>(wall - t0).count();
-      if (scene_.max_wall_seconds > 0 && secs > scene_.max_wall_seconds) {
+      // A storm: record the next events so that the message can say which
+      // disks and which kinds of event it is made of.
+      if (verdict == Watchdog::Verdict::Record) storm_left = Watchdog::kStormSample;
+      else if (storm_left > 0 && (storm_left -= Watchdog::kCheckEvery) <= 0) {
+        watchdog.storm_recorded(now, describe_storm(storm));
         st.interrupted = true;
-        st.stop_reason = fmt::format("watchdog: wall-time limit run.max_wall_seconds = {:g} s exceeded at t = {:.6g}",
-                                     scene_.max_wall_seconds, now_);
         break;
-      }
-      if (progress && std::chrono::duration<double>(wall - last_progress).count() >= 1.0) {
-        Progress p;
-        p.sim_time = now_;
-        p.duration = scene_.duration;
-        p.events = events_done_;
-        p.collisions = collisions_;
-        p.wall_seconds = secs;
-        p.events_per_second =
-            (events_done_ - events_at_progress) / std::chrono::duration<double>(wall - last_progress).count();
-        progress(p);
-        last_progress = wall;
-        events_at_progress = events_done_;
-      }
-      since_watchdog += kCheckEvery;
-      if (storm_left > 0 && (storm_left -= kCheckEvery) <= 0) {
-        st.interrupted = true;
-        st.stop_reason = fmt::format("watchdog: simulated time stuck near t = {:.9g} over {} events (event storm: {})",
-                                     now_, since_watchdog, describe_storm(storm));
-        break;
-      }
-      if (storm_left == 0 && since_watchdog >= kWatchdogEvery) {
-        // Stuck: record a few thousand more events so the message can say
-        // which disks and which kinds of event the storm is made of.
-        if (now_ - watchdog_time < 1e-7) storm_left = kStormSample;
-        else since_watchdog = 0, watchdog_time = now_;
       }
     }
   }
+  st.stop_reason = watchdog.reason();
   st.sim_time = now_;
   st.frames = frames;
   st.events = events_done_ - events_start;
   st.collisions = collisions_ - coll_start;
-  st.wall_seconds = elapsed();
+  st.wall_seconds = watchdog.elapsed();
   return st;
 }
 
@@ -1186,6 +1182,11 @@ std::string SimulationImpl::describe_storm(const std::vector<StormEvent>& log) c
     else out += fmt::format("{} ", int(e.aux));
     out += fmt::format("x {} of {}", tally[k].n, log.size());
   }
+  // A storm spread over many disks (energy pouring in) shows in the speeds.
+  double vmax = 0;
+  for (std::size_t i = 0; i < disks_.size(); ++i)
+    if (!waiting(i)) vmax = std::max(vmax, norm(vel(disks_[i])));
+  out += fmt::format("; fastest disk now at |v| = {:.3g}", vmax);
   return out;
 }
 
@@ -1225,6 +1226,7 @@ void SimulationImpl::set_state(const std::vector<Vec2>& position, const std::vec
   relink_all();
   for (std::uint32_t i = 0; i < disks_.size(); ++i) predict(i);
   if (now_ == window_start_) start_window();  // the snapshot of this window shows the new state
+  natural_rate_ = natural_rate();
 }
 
 Diagnostics SimulationImpl::diagnostics() const {
