@@ -484,8 +484,8 @@ TEST(Simulation, InitialTemperatureAndZeroDrift) {
   EXPECT_NEAR(p.y, 0.0, 1e-9);
 }
 
-TEST(Simulation, GeneralScenes) {
-  // One disk in a periodic box without gravity: straight line, wraps.
+// One disk in a periodic box without gravity: a straight line that wraps.
+TEST(Simulation, PeriodicBoxWithoutGravityWrapsAStraightLine) {
   SceneDesc one = elastic_gas(1, 0.01, 5.0);
   Simulation a(one);
   a.set_state({{1.0, 1.0}}, {{3.0, -2.0}});
@@ -494,8 +494,10 @@ TEST(Simulation, GeneralScenes) {
   const double t = last.time, L = one.width;
   EXPECT_NEAR(last.position[0].x, std::fmod(1.0 + 3.0 * t, L), 1e-9);
   EXPECT_NEAR(last.position[0].y, std::fmod(1.0 - 2.0 * t + 10 * L, L), 1e-9);
+}
 
-  // Periodic x only with a closed floor and sideways gravity; bidisperse, inelastic.
+// Periodic in x only, with a closed floor and sideways gravity; bidisperse, inelastic.
+TEST(Simulation, PeriodicXWithClosedFloorAndSidewaysGravity) {
   SceneDesc s;
   s.n = 200;
   s.width = 15;
@@ -508,8 +510,10 @@ TEST(Simulation, GeneralScenes) {
   const RunStats st = b.run({});
   EXPECT_EQ(st.stop_reason, "");
   EXPECT_LT(b.max_overlap(), 1e-9);
+}
 
-  // Periodic in y with walls in x (a vertical channel), no outlet.
+// Periodic in y with walls in x (a vertical channel), no outlet.
+TEST(Simulation, VerticalChannelPeriodicInY) {
   SceneDesc ch;
   ch.n = 150;
   ch.width = 10;
