@@ -160,7 +160,10 @@ TEST(HopperView, GoldenFrame) {
                .chains = links},
               img);
   const auto golden = std::filesystem::path(HOPPER_GOLDEN_DIR) / "hopper_frame.png";
-  if (const char* up = std::getenv("HOPPER_UPDATE_GOLDEN"); up && std::string(up) == "1") write_png(golden, img);
+  if (const char* up = std::getenv("HOPPER_UPDATE_GOLDEN"); up && std::string(up) == "1") {
+    write_png(golden, img);
+    GTEST_SKIP() << "golden image updated: " << golden << " (look at it)";
+  }
   ASSERT_TRUE(std::filesystem::exists(golden)) << golden << " missing (HOPPER_UPDATE_GOLDEN=1 creates it)";
   const Image want = read_png(golden).image;
   ASSERT_EQ(want.width, img.width);
