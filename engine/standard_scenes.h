@@ -41,6 +41,19 @@ inline void make_elastic(SceneDesc& s) {
   s.u_cut = 0.0;
 }
 
+// The demo's hopper (scenes/demo.toml): 300 disks in a 12 x 36 box with an
+// opening of 5, for `duration` time units.
+inline SceneDesc demo_hopper(double duration) {
+  SceneDesc s;
+  s.name = "demo";
+  s.n = 300;
+  s.width = 12;
+  s.height = 36;
+  s.opening = 5;
+  s.duration = duration;
+  return s;
+}
+
 // The paper's hopper (all defaults) for `duration` time units.
 inline SceneDesc paper_hopper(double duration) {
   SceneDesc s;

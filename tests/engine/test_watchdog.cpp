@@ -18,18 +18,6 @@ using namespace hopperflow::engine;
 
 namespace {
 
-// The demo's hopper (scenes/demo.toml): 300 disks in a 12 x 36 box, opening 5.
-SceneDesc demo_hopper(double duration) {
-  SceneDesc s;
-  s.n = 300;
-  s.width = 12;
-  s.height = 36;
-  s.opening = 5;
-  s.duration = duration;
-  s.pairs_every = 0;
-  return s;
-}
-
 // One disk at rest in a periodic box without gravity: it never has an event,
 // the run is frame ticks only.
 SceneDesc disk_at_rest(double duration) {
@@ -83,27 +71,24 @@ TEST(Watchdog, StopFlagHonouredWithoutAnyEvent) {
   EXPECT_EQ(frames, 3);
 }
 
-// A wall limit below any measurable time ends the run at its first check:
-// with ticks checked, that is the first frame, even when nothing else happens.
-TEST(Watchdog, WallLimitHonouredWithoutAnyEvent) {
-  SceneDesc s = disk_at_rest(1e5);
+// Runs `s` with a wall limit below any measurable time: the run must stop at
+// its first check, for the wall limit.
+RunStats run_past_wall_limit(SceneDesc s) {
   s.max_wall_seconds = 1e-12;
   Simulation sim(s);
   const RunStats st = sim.run({});
   EXPECT_TRUE(st.interrupted);
   EXPECT_NE(st.stop_reason.find("run.max_wall_seconds"), std::string::npos) << st.stop_reason;
-  EXPECT_EQ(st.frames, 1);
+  return st;
 }
 
-// The same for a run of events: stopped at the first check, after at most
-// kCheckEvery events or one frame.
+// With ticks checked, the first check is the first frame, even when nothing
+// else happens.
+TEST(Watchdog, WallLimitHonouredWithoutAnyEvent) { EXPECT_EQ(run_past_wall_limit(disk_at_rest(1e5)).frames, 1); }
+
+// For a run of events: after at most kCheckEvery events or one frame.
 TEST(Watchdog, WallLimitHonouredAtTheFirstCheck) {
-  SceneDesc s = demo_hopper(100.0);
-  s.max_wall_seconds = 1e-12;
-  Simulation sim(s);
-  const RunStats st = sim.run({});
-  EXPECT_TRUE(st.interrupted);
-  EXPECT_NE(st.stop_reason.find("run.max_wall_seconds"), std::string::npos) << st.stop_reason;
+  const RunStats st = run_past_wall_limit(demo_hopper(100.0));
   EXPECT_LE(st.frames, 1);
   EXPECT_LE(st.events, Watchdog::kCheckEvery);
 }
