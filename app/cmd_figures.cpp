@@ -1,4 +1,4 @@
-// `hopper figures RUN.h5... -o DIR`: PNG panels of the paper's 13 figures,
+// `hopper figures RUN.h5... -o DIR [--format png|svg|pdf]`: panels of the paper's 13 figures,
 // each with a CSV of the plotted numbers (docs/movies-and-figures.md, Figures).
 #include <fmt/core.h>
 
@@ -21,6 +21,7 @@ struct FiguresArgs {
   std::string output;
   int width = 1200;
   double scale = 1.0;
+  std::string format = "png";
   bool quiet = false;
   AnalysisCli analysis;
 };
@@ -28,6 +29,7 @@ struct FiguresArgs {
 void run_figures(FiguresArgs& a) {
   if (a.width < 600 || a.width > 8000) throw Error(fmt::format("--width must be in [600, 8000] px, got {}", a.width));
   if (!(a.scale >= 0.5 && a.scale <= 4)) throw Error(fmt::format("--scale must be in [0.5, 4], got {:g}", a.scale));
+  const auto format = render::plot::parse_file_format(a.format);
   analysis::AnalysisOptions o = a.analysis.resolved();
   o.chain_windows = 0;  // no figure shows chains
   if (!(o.beta > 0)) throw Error(fmt::format("--beta must be > 0, got {:g}", o.beta));
@@ -55,10 +57,10 @@ void run_figures(FiguresArgs& a) {
   ro.marker_px *= k * a.scale;
 
   const auto start = std::chrono::steady_clock::now();
-  auto written = render::figures::write_figures(plans, dir, ro);
+  auto written = render::figures::write_figures(plans, dir, ro, format);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   for (const auto& w : written)
-    if (!a.quiet) fmt::print("  fig {:2d}  {}  ({}x{}) + .csv\n", w.number, w.png.string(), w.width, w.height);
+    if (!a.quiet) fmt::print("  fig {:2d}  {}  ({}x{}) + .csv\n", w.number, w.image.string(), w.width, w.height);
   int skipped = 0;
   for (const auto& p : plans)
     if (!p.figure) {
@@ -73,14 +75,18 @@ void run_figures(FiguresArgs& a) {
 
 void add_figures_command(CLI::App& app) {
   auto args = std::make_shared<FiguresArgs>();
-  auto* cmd = app.add_subcommand("figures", "PNG panels (+ CSV of the plotted data) of the paper's 13 figures");
+  auto* cmd = app.add_subcommand("figures", "PNG, SVG or PDF panels (+ CSV of the plotted data) of the paper's 13 figures");
   cmd->add_option("runs", args->files, "Run files (H5MD, from `hopper run`); several openings for the sweep figures")
       ->required()
       ->check(CLI::ExistingFile);
-  cmd->add_option("-o,--output", args->output, "Output directory for figNN_*.png and figNN_*.csv")->required();
+  cmd->add_option("-o,--output", args->output, "Output directory for figNN_*.png|svg|pdf and figNN_*.csv")->required();
   cmd->add_option("--width", args->width, "Width of a line-plot figure [px]; fonts and lines scale with it")
       ->capture_default_str();
   cmd->add_option("--scale", args->scale, "Extra factor on text, line and marker sizes")->capture_default_str();
+  cmd->add_option("--format", args->format,
+                  "png (raster), svg or pdf (vector: text as text, maps' colour bands as embedded images)")
+      ->check(CLI::IsMember({"png", "svg", "pdf"}, CLI::ignore_case))
+      ->capture_default_str();
   cmd->add_flag("-q,--quiet", args->quiet, "Print only skipped figures and where the figures went");
   args->analysis.add_to(cmd);
   cmd->callback([args] { run_figures(*args); });

@@ -1,5 +1,5 @@
 # hopperflow::render — off-screen OpenGL (OSMesa/llvmpipe), PNG, FreeType text,
-# colormaps, contours and FFmpeg movies.
+# colormaps, contours and FFmpeg movies; cairo for PDF figures.
 #
 # Two libraries, so that drawing does not depend on run files:
 #   hopperflow::render_base  render/*.cpp (context, image, text, draw, contour,
@@ -25,7 +25,7 @@ file(GLOB HOPPER_RENDER_FIGURE_SOURCES CONFIGURE_DEPENDS
 if(HOPPER_RENDER_FIGURE_SOURCES)
   add_library(hopperflow_render STATIC ${HOPPER_RENDER_FIGURE_SOURCES})
   target_link_libraries(hopperflow_render PUBLIC hopperflow_render_base hopperflow::io hopperflow::analysis
-    PRIVATE PkgConfig::OSMESA PkgConfig::FFMPEG PNG::PNG Freetype::Freetype)
+    PRIVATE PkgConfig::OSMESA PkgConfig::FFMPEG PNG::PNG Freetype::Freetype PkgConfig::CAIRO)
 else()
   add_library(hopperflow_render INTERFACE)
   target_link_libraries(hopperflow_render INTERFACE hopperflow_render_base hopperflow::io hopperflow::analysis)

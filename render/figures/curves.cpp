@@ -48,7 +48,12 @@ FigurePlan autocorrelation_figure(int number, const std::vector<FlowGroup>& grou
     Curve c = autocorrelation_curve(groups[i], q);
     plot::Series s;
     for (std::size_t k = 0; k < c.x.size(); ++k)
-      if (c.x[k] > 0) s.x.push_back(c.x[k]), s.y.push_back(c.y[k]);  // lag 0 has no place on a log axis
+      if (c.x[k] > 0) {  // lag 0 has no place on a log axis
+        s.x.push_back(c.x[k]);
+        s.y.push_back(c.y[k]);
+        s.yerr.push_back(k < c.err.size() ? c.err[k] : analysis::kNaN);
+      }
+    s.error_band = true;  // hundreds of lags: a band reads better than bars
     if (s.x.empty()) {
       note_missing(fig, groups[i], "autocorrelation");
       continue;
@@ -60,6 +65,7 @@ FigurePlan autocorrelation_figure(int number, const std::vector<FlowGroup>& grou
   }
   if (ax.series.empty()) return skipped(number, name, caption, "no autocorrelation curves in the analysis");
   fig.notes.push_back("lag 0 (C = 1) is omitted: it has no place on the log time axis");
+  fig.notes.push_back("shaded bands: one-sigma errors C_err of the curves");
   return {number, name, caption, std::move(fig), {}};
 }
 
@@ -115,13 +121,14 @@ FigurePlan vx_vy_spatial(const std::vector<FlowGroup>& groups) {
     }
     if (!vy.x.empty()) {
       plot::Series s;
-      s.label = groups[i].label, s.csv_name = "vy " + groups[i].name, s.x = vy.x, s.y = vy.y;
+      s.label = groups[i].label, s.csv_name = "vy " + groups[i].name, s.x = vy.x, s.y = vy.y, s.yerr = vy.err;
       s.style = plot::marker_style(static_cast<int>(i), true);
       ax.series.push_back(std::move(s));
     }
     if (!vx.x.empty()) {
       plot::Series s;
-      s.csv_name = "vx " + groups[i].name, s.x = vx.x, s.y = vx.y;
+      s.csv_name = "vx " + groups[i].name, s.x = vx.x, s.y = vx.y, s.yerr = vx.err;
+      s.error_band = true;
       s.style = plot::line_style(static_cast<int>(i));
       s.style.line = plot::Line::Dashed;
       vx_lines.push_back(std::move(s));
@@ -133,30 +140,58 @@ FigurePlan vx_vy_spatial(const std::vector<FlowGroup>& groups) {
   return {9, name, caption, std::move(fig), {}};
 }
 
+ScalingLength scaling_length(const FlowGroup& g) {
+  const auto* s = g.runs.front()->space(Quantity::vy, Axis::y);
+  analysis::Value crossing = g.ensemble ? g.ensemble->y_s : s ? s->y_1e : analysis::Value{};
+  if (crossing.available() && crossing.value > 0) return {crossing.value, ScalingSource::Crossing};
+  // exp[-(y/λ)^β] is 1/e at y = λ: the fit carries the 1/e point past the region.
+  double lambda = 0, beta = 0;
+  if (group_fit(g, Quantity::vy, lambda, beta)) return {lambda, ScalingSource::Fit};
+  analysis::Value y04 = g.ensemble ? g.ensemble->lambda_04_y[static_cast<int>(Quantity::vy)]
+                                   : s ? s->lambda_04 : analysis::Value{};
+  if (y04.available() && y04.value > 0) return {y04.value, ScalingSource::Crossing04};
+  if (s && !s->separation.empty() && s->separation.back() > 0) return {s->separation.back(), ScalingSource::Range};
+  return {analysis::kNaN, ScalingSource::Range};
+}
+
+namespace {
+const char* legend_note(ScalingSource source) {
+  switch (source) {
+    case ScalingSource::Crossing: return "";
+    case ScalingSource::Fit: return ",  y_s = λ of the fit";
+    case ScalingSource::Crossing04: return ",  y_s = 0.4 crossing";
+    case ScalingSource::Range: return ",  y_s = y range (lower bound)";
+  }
+  return "";
+}
+}  // namespace
+
 FigurePlan vy_correlation_scaled(const std::vector<FlowGroup>& groups) {
   const char* name = "fig12_vy_correlation_scaled";
-  const char* caption = "v_y spatial correlation against y / y_s(v_flow), y_s = separation where it drops to 1/e";
+  const char* caption = "v_y spatial correlation against y / y_s(v_flow), y_s = separation where it drops to 1/e "
+                        "(where it does not inside the region: the 1/e point λ of the stretched-exponential fit)";
   plot::Figure fig = correlation_figure(name, "y / y_s", correlation_label(Quantity::vy, "y"), plot::Scale::Linear);
   auto& ax = fig.panels.front();
   for (std::size_t i = 0; i < groups.size(); ++i) {
     Curve c = spatial_curve(groups[i], Quantity::vy, Axis::y);
-    double ys = analysis::kNaN;
-    if (groups[i].ensemble && groups[i].ensemble->y_s.available())
-      ys = groups[i].ensemble->y_s.value;
-    else if (const auto* s = groups[i].runs.front()->space(Quantity::vy, Axis::y))
-      ys = s->y_1e.value;
-    if (c.x.empty() || !(ys > 0)) {
-      note_missing(fig, groups[i], "v_y correlation with a 1/e length y_s");
+    ScalingLength ys = c.x.empty() ? ScalingLength{} : scaling_length(groups[i]);
+    if (c.x.empty() || !(ys.value > 0)) {
+      note_missing(fig, groups[i], "v_y spatial correlation");
       continue;
     }
     plot::Series s;
-    s.label = groups[i].label, s.csv_name = groups[i].name;
-    for (std::size_t k = 0; k < c.x.size(); ++k) s.x.push_back(c.x[k] / ys), s.y.push_back(c.y[k]);
+    s.label = groups[i].label + legend_note(ys.source), s.csv_name = groups[i].name;
+    for (std::size_t k = 0; k < c.x.size(); ++k) s.x.push_back(c.x[k] / ys.value), s.y.push_back(c.y[k]);
+    s.yerr = c.err;
     s.style = plot::marker_style(static_cast<int>(i), true);
     ax.series.push_back(std::move(s));
-    fig.notes.push_back(fmt::format("{}: y_s = {:.4g} d", groups[i].name, ys));
+    const char* how[] = {"1/e crossing", "lambda of the stretched-exponential fit (C stays above 1/e in the region)",
+                         "0.4 crossing (C stays above 1/e, no converged fit)",
+                         "largest separation, a lower bound (C stays above 0.4, no converged fit)"};
+    fig.notes.push_back(fmt::format("{}: y_s = {:.4g} d from the {}", groups[i].name, ys.value,
+                                    how[static_cast<int>(ys.source)]));
   }
-  if (ax.series.empty()) return skipped(12, name, caption, "no v_y correlation with a finite y_s");
+  if (ax.series.empty()) return skipped(12, name, caption, "no v_y spatial correlation in the analysis");
   return {12, name, caption, std::move(fig), {}};
 }
 

@@ -17,7 +17,7 @@ struct FlowGroup {
   analysis::Value v_flow;
   std::vector<const analysis::RunAnalysis*> runs;
   const analysis::EnsemblePoint* ensemble = nullptr;  // null if the sweep has no ensembles
-  std::string label;  // legend text, e.g. "v_{flow} = 0.60"
+  std::string label;  // legend text with unit, e.g. "v_{flow} = 0.60 √(gd)"
   std::string name;   // CSV name, e.g. "v_flow=0.60"
 };
 std::vector<FlowGroup> flow_groups(const analysis::SweepAnalysis& sweep);
@@ -30,9 +30,22 @@ struct Curve {
 Curve autocorrelation_curve(const FlowGroup& g, analysis::Quantity q);
 Curve spatial_curve(const FlowGroup& g, analysis::Quantity q, analysis::Axis axis);
 
+// The length y_s that Fig. 12 scales separations by, and where it came from:
+// the 1/e crossing of C(y) inside the region (the definition); for a curve
+// that stays above 1/e, the fixed-β fit's λ (exp[-(y/λ)^β] = 1/e at y = λ);
+// without a converged fit the 0.4 crossing; else the largest separation.
+enum class ScalingSource { Crossing, Fit, Crossing04, Range };
+struct ScalingLength {
+  double value = analysis::kNaN;  // [d]
+  ScalingSource source = ScalingSource::Crossing;
+};
+ScalingLength scaling_length(const FlowGroup& g);
+
 // Symbols and units shared by the figures.
 std::string symbol(analysis::Quantity q);  // "v_x", "σ_{xy}", ...
 std::string correlation_label(analysis::Quantity q, const char* arg);  // "⟨v_y(t)v_y(0)⟩" for arg "t"
+// Speeds are in √(gd): particle diameters per simulation time unit √(d/g).
+inline constexpr const char* kSpeedUnit = "√(gd)";
 inline constexpr const char* kTimeLabel = "t  (√(d/g))";
 inline constexpr const char* kInvFlowLabel = "1/v_{flow}  (1/√(gd))";
 

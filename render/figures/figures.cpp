@@ -8,9 +8,7 @@
 
 #include "core/error.h"
 #include "render/figures/figure_builders.h"
-#include "render/image.h"
 #include "render/plot/plot_csv.h"
-#include "render/plot/plot_render.h"
 
 namespace hopperflow::render::figures {
 namespace detail {
@@ -64,10 +62,10 @@ std::vector<FlowGroup> flow_groups(const analysis::SweepAnalysis& sweep) {
   }
   for (auto& g : groups) {
     if (g.v_flow.available()) {
-      g.label = fmt::format("v_{{flow}} = {:.2f}", g.v_flow.value);
+      g.label = fmt::format("v_{{flow}} = {:.2f} {}", g.v_flow.value, kSpeedUnit);
       g.name = fmt::format("v_flow={:.4g}", g.v_flow.value);
     } else {
-      g.label = fmt::format("A = {:.3g}", g.opening);
+      g.label = fmt::format("A = {:.3g} d", g.opening);
       g.name = fmt::format("A={:.4g}", g.opening);
     }
   }
@@ -157,7 +155,7 @@ std::vector<FigurePlan> plan_figures(const analysis::SweepAnalysis& sweep) {
 }
 
 std::vector<WrittenFigure> write_figures(const std::vector<FigurePlan>& plans, const std::filesystem::path& dir,
-                                         const plot::RenderOptions& options) {
+                                         const plot::RenderOptions& options, plot::FileFormat format) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec || !std::filesystem::is_directory(dir))
@@ -168,12 +166,12 @@ std::vector<WrittenFigure> write_figures(const std::vector<FigurePlan>& plans, c
     if (!plan.figure) continue;
     WrittenFigure w;
     w.number = plan.number;
-    w.png = dir / (plan.name + ".png");
+    w.image = dir / (plan.name + "." + plot::file_extension(format));
     w.csv = dir / (plan.name + ".csv");
-    Image img = plot::render_figure(*plan.figure, options);
-    w.width = img.width;
-    w.height = img.height;
-    write_png(w.png, img, {{"figure", plan.name}, {"caption", plan.caption}, {"software", "hopperflow"}});
+    auto size = plot::write_figure(*plan.figure, options, format, w.image,
+                                   {{"figure", plan.name}, {"caption", plan.caption}, {"software", "hopperflow"}});
+    w.width = size.width;
+    w.height = size.height;
     plot::write_text_atomic(w.csv, plot::figure_csv(*plan.figure));
     written.push_back(w);
   }

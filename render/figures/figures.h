@@ -1,10 +1,10 @@
 #pragma once
 // The paper's 13 figures built from analysis results (never from engine
 // internals): each becomes a plot::Figure (or a reason it was skipped), then
-// a PNG and a CSV of exactly the plotted numbers.
+// a PNG, SVG or PDF and a CSV of exactly the plotted numbers.
 //
 //   auto plans = figures::plan_figures(sweep);
-//   for (const auto& w : figures::write_figures(plans, "figs", {})) fmt::print("{}\n", w.png.string());
+//   for (const auto& w : figures::write_figures(plans, "figs", {})) fmt::print("{}\n", w.image.string());
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -12,6 +12,7 @@
 
 #include "analysis/results.h"
 #include "render/plot/figure.h"
+#include "render/plot/figure_file.h"
 
 namespace hopperflow::render::figures {
 
@@ -33,14 +34,15 @@ std::vector<FigurePlan> plan_figures(const analysis::SweepAnalysis& sweep);
 
 struct WrittenFigure {
   int number = 0;
-  std::filesystem::path png, csv;
-  int width = 0, height = 0;
+  std::filesystem::path image, csv;  // <name>.png|svg|pdf and <name>.csv
+  int width = 0, height = 0;         // layout pixels (the PNG's size)
 };
 
-// Renders every planned figure to `dir`/<name>.png (atomically) and writes
-// `dir`/<name>.csv beside it. Throws hopperflow::Error if `dir` cannot be
-// created or written.
+// Renders every planned figure to `dir`/<name>.<png|svg|pdf> (atomically) and
+// writes `dir`/<name>.csv beside it. Throws hopperflow::Error if `dir` cannot
+// be created or written.
 std::vector<WrittenFigure> write_figures(const std::vector<FigurePlan>& plans, const std::filesystem::path& dir,
-                                         const plot::RenderOptions& options);
+                                         const plot::RenderOptions& options,
+                                         plot::FileFormat format = plot::FileFormat::Png);
 
 }  // namespace hopperflow::render::figures

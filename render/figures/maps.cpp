@@ -2,9 +2,11 @@
 #include <fmt/core.h>
 
 #include <cmath>
+#include <filesystem>
 
 #include "core/funnel.h"
 #include "render/figures/figure_builders.h"
+#include "render/plot/rich_text.h"
 
 namespace hopperflow::render::figures::detail {
 namespace {
@@ -77,6 +79,16 @@ std::vector<std::string> map_notes(const RunAnalysis& run) {
                       reg.iy0 * run.fields.grid.box, (reg.iy1 + 1) * run.fields.grid.box)};
 }
 
+// The title naming what the maps show: which run, its opening and flow rate, the time averaged over.
+std::string map_title(const RunAnalysis& run) {
+  std::string what = fmt::format("{}:  A = {:g} d", plot::escape_rich_text(std::filesystem::path(run.path).stem().string()),
+                                 run.opening);
+  if (run.v_flow.available()) what += fmt::format(",  v_{{flow}} = {:.2f} {}", run.v_flow.value, kSpeedUnit);
+  if (std::isfinite(run.t_begin) && std::isfinite(run.t_end))
+    what += fmt::format(",  mean over t = {:g}–{:g} √(d/g)", run.t_begin, run.t_end);
+  return what;
+}
+
 }  // namespace
 
 FigurePlan velocity_maps(const std::vector<FlowGroup>& groups) {
@@ -89,6 +101,7 @@ FigurePlan velocity_maps(const std::vector<FlowGroup>& groups) {
   fig.panels.push_back(map_panel(*run, run->fields.vy, {"vy", "v_y", "v_y  (√(gd))", false}, "(a)", true));
   fig.panels.push_back(map_panel(*run, run->fields.vx, {"vx", "v_x", "v_x  (√(gd))", true}, "(b)", true));
   fig.notes = map_notes(*run);
+  fig.title = map_title(*run);
   return {1, name, caption, std::move(fig), {}};
 }
 
@@ -104,6 +117,7 @@ FigurePlan stress_maps(const std::vector<FlowGroup>& groups) {
   fig.panels.push_back(map_panel(*run, run->fields.sxy, {"sxy", "σ_{xy}", "σ_{xy}  (mg/d)", true}, "(b)", false));
   fig.panels.push_back(map_panel(*run, run->fields.syy, {"syy", "σ_{yy}", "σ_{yy}  (mg/d)", false}, "(c)", false));
   fig.notes = map_notes(*run);
+  fig.title = map_title(*run);
   return {2, name, caption, std::move(fig), {}};
 }
 

@@ -163,6 +163,9 @@ FigurePlan power_laws(const analysis::SweepAnalysis& sweep, const std::vector<Fl
   plot::Figure fig = one_panel(name, "A − A_0  (d)", "λ  (d),   τ  (√(d/g))", plot::Scale::Log);
   auto& ax = fig.panels.front();
   fig.notes.push_back(fmt::format("A0 = {:.4g} d", A0));
+  ax.legend_title = std::isfinite(sweep.A0.error) && sweep.A0.error > 0
+                        ? fmt::format("A_0 = {:.2f} ± {:.2f} d", A0, sweep.A0.error)
+                        : fmt::format("A_0 = {:.2f} d", A0);
   struct Item {
     const char* key;
     const char* label;

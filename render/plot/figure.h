@@ -40,6 +40,7 @@ struct Series {
   std::string csv_name;      // name in the CSV "series" column ("" = plain label)
   std::vector<double> x, y;  // data coordinates; non-finite points are skipped (log: ≤ 0 too)
   std::vector<double> yerr;  // empty or one symmetric error bar per point
+  bool error_band = false;   // draw yerr as a translucent band along the line (dense curves), not as bars
   Style style;
   SeriesKind kind = SeriesKind::Data;
 };
@@ -84,6 +85,7 @@ struct Axes {
 
 struct Figure {
   std::string name;  // file stem, e.g. "fig04_vx_autocorrelation"
+  std::string title;  // rich text centred above all panels ("" = none), e.g. the run a map shows
   std::vector<Axes> panels;
   std::vector<std::string> notes;  // free text written as CSV comment lines
 };

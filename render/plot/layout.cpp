@@ -65,25 +65,40 @@ double text_height(const TextMeasure& m, const std::string& markup, double px) {
   return e.ascent + e.descent;
 }
 
-// Points of the data (and along the lines) in pixels, for legend placement.
-std::vector<std::pair<double, double>> sample_points(const Axes& ax, const AxisMap& x, const AxisMap& y) {
-  std::vector<std::pair<double, double>> pts;
+// What a legend must not cover, in pixels: every data point with its marker
+// and error bar (or error band), and points along the lines.
+struct Ink {
+  std::vector<Rect> data;                        // markers and error bars
+  std::vector<std::pair<double, double>> lines;  // samples along lines
+};
+
+Ink panel_ink(const Axes& ax, const AxisMap& x, const AxisMap& y, double marker_r) {
+  Ink ink;
   for (const auto& s : ax.series) {
     std::size_t n = std::min(s.x.size(), s.y.size());
     for (std::size_t i = 0; i < n; ++i) {
       if (!x.in_range(s.x[i]) || !y.in_range(s.y[i])) continue;
       double px = x.to_px(s.x[i]), py = y.to_px(s.y[i]);
-      pts.emplace_back(px, py);
+      double e = i < s.yerr.size() && s.yerr[i] > 0 ? s.yerr[i] : 0.0;
+      if (e > 0) {
+        double top = y.to_px(std::min(s.y[i] + e, y.hi));
+        double lo = s.y[i] - e;
+        double bottom = y.scale == Scale::Log && lo <= 0 ? y.p0 : y.to_px(std::max(lo, y.lo));
+        double half = s.error_band ? 0.5 : marker_r * 0.45;  // the caps
+        ink.data.push_back({px - half, std::min(top, bottom), 2 * half, std::abs(bottom - top)});
+      }
+      if (s.style.marker != Marker::None) ink.data.push_back({px - marker_r, py - marker_r, 2 * marker_r, 2 * marker_r});
+      else ink.lines.emplace_back(px, py);
       if (s.style.line != Line::None && i + 1 < n && x.in_range(s.x[i + 1]) && y.in_range(s.y[i + 1])) {
         double qx = x.to_px(s.x[i + 1]), qy = y.to_px(s.y[i + 1]);
-        for (int k = 1; k < 8; ++k) pts.emplace_back(px + (qx - px) * k / 8, py + (qy - py) * k / 8);
+        for (int k = 1; k < 8; ++k) ink.lines.emplace_back(px + (qx - px) * k / 8, py + (qy - py) * k / 8);
       }
     }
   }
-  return pts;
+  return ink;
 }
 
-void layout_legend(const Axes& ax, const TextMeasure& m, const Sizes& sz, PanelLayout& p) {
+void layout_legend(const Axes& ax, const TextMeasure& m, const Sizes& sz, double marker_r, PanelLayout& p) {
   if (ax.legend == LegendPlace::Hidden) return;
   std::vector<int> entries;
   for (std::size_t i = 0; i < ax.series.size(); ++i)
@@ -100,10 +115,16 @@ void layout_legend(const Axes& ax, const TextMeasure& m, const Sizes& sz, PanelL
 
   double inset = 0.3 * sz.F;
   const Rect& b = p.plot;
-  Rect corners[4] = {{b.right() - inset - w, b.y + inset, w, h},
-                     {b.x + inset, b.y + inset, w, h},
-                     {b.right() - inset - w, b.bottom() - inset - h, w, h},
-                     {b.x + inset, b.bottom() - inset - h, w, h}};
+  double left = b.x + inset, right = b.right() - inset - w, top = b.y + inset, bottom = b.bottom() - inset - h;
+  double cx = b.x + (b.w - w) / 2, cy = b.y + (b.h - h) / 2;
+  // Corners first, then the middles of the edges, then a grid over the whole
+  // box; the first spot that covers no data (and the fewest lines) wins.
+  std::vector<Rect> spots = {{right, top, w, h},  {left, top, w, h},  {right, bottom, w, h}, {left, bottom, w, h},
+                             {cx, top, w, h},     {cx, bottom, w, h}, {right, cy, w, h},     {left, cy, w, h}};
+  constexpr int kGrid = 6;
+  for (int iy = 0; iy <= kGrid; ++iy)
+    for (int ix = 0; ix <= kGrid; ++ix)
+      spots.push_back({left + (right - left) * ix / kGrid, top + (bottom - top) * iy / kGrid, w, h});
   int choice = 0;
   switch (ax.legend) {
     case LegendPlace::TopRight: choice = 0; break;
@@ -111,19 +132,21 @@ void layout_legend(const Axes& ax, const TextMeasure& m, const Sizes& sz, PanelL
     case LegendPlace::BottomRight: choice = 2; break;
     case LegendPlace::BottomLeft: choice = 3; break;
     default: {
-      auto pts = sample_points(ax, p.x, p.y);
+      Ink ink = panel_ink(ax, p.x, p.y, marker_r);
       std::size_t best = std::numeric_limits<std::size_t>::max();
-      for (int c = 0; c < 4; ++c) {
-        Rect r = corners[c];
-        r.x -= 0.3 * sz.F, r.y -= 0.3 * sz.F, r.w += 0.6 * sz.F, r.h += 0.6 * sz.F;  // markers have a size
-        std::size_t hits = std::count_if(pts.begin(), pts.end(), [&](auto q) { return r.contains(q.first, q.second); });
-        if (hits < best) best = hits, choice = c;
+      for (int c = 0; c < static_cast<int>(spots.size()); ++c) {
+        Rect r = spots[c];
+        r.x -= 0.15 * sz.F, r.y -= 0.15 * sz.F, r.w += 0.3 * sz.F, r.h += 0.3 * sz.F;  // a little air
+        std::size_t data = std::count_if(ink.data.begin(), ink.data.end(), [&](const Rect& q) { return r.overlaps(q); });
+        std::size_t lines = std::count_if(ink.lines.begin(), ink.lines.end(),
+                                          [&](auto q) { return r.contains(q.first, q.second); });
+        std::size_t cost = 1000 * data + lines;  // covering a point is worse than crossing a line
+        if (cost < best) best = cost, choice = c, p.legend_hits = data;
       }
-      p.legend_hits = best;
     }
   }
+  p.legend = spots[choice];
   p.has_legend = true;
-  p.legend = corners[choice];
   double y = p.legend.y + pad;
   if (!ax.legend_title.empty()) {
     p.texts.push_back(place_text(m, ax.legend_title, lf, p.legend.x + pad, y + row / 2, HAlign::Left, VAlign::Middle));
@@ -138,18 +161,6 @@ void layout_legend(const Axes& ax, const TextMeasure& m, const Sizes& sz, PanelL
     p.legend_entries.push_back(e);
     y += row;
   }
-}
-
-// Widens free linear limits to the next multiple of the major tick step so
-// the frame ends on a tick; true if a limit moved.
-bool snap_to_ticks(const AxisSpec& spec, const Ticks& t, double& lo, double& hi) {
-  if (spec.scale != Scale::Linear || t.major.size() < 2) return false;
-  double step = t.major[1] - t.major[0];
-  double new_lo = spec.min ? lo : std::floor(lo / step + 1e-9) * step;
-  double new_hi = spec.max ? hi : std::ceil(hi / step - 1e-9) * step;
-  bool moved = std::abs(new_lo - lo) > 1e-9 * step || std::abs(new_hi - hi) > 1e-9 * step;
-  lo = new_lo, hi = new_hi;
-  return moved;
 }
 
 // Horizontal extents of one panel before its plot box is fixed.
@@ -252,9 +263,19 @@ std::pair<double, double> axis_limits(const Axes& ax, bool x_axis) {
   if (!(lo <= hi)) throw Error(fmt::format("plot: no plottable {} values for axis '{}'", x_axis ? "x" : "y",
                                            plain_text(spec.label)));
   if (spec.min && spec.max) return {lo, hi};
-  // A fine step keeps the padding around the data to at most one small step.
-  auto nice = spec.scale == Scale::Log ? nice_log_limits(lo, hi) : nice_limits(lo, hi, 10);
-  return {spec.min.value_or(nice.first), spec.max.value_or(nice.second)};
+  // Free limits leave a margin of kMargin of the span on each side, so no
+  // marker or error bar sits on the frame; linear ones are then rounded out to
+  // a fine step (about a fortieth of the span) to end on a round number.
+  constexpr double kMargin = 0.04;
+  std::pair<double, double> padded;
+  if (spec.scale == Scale::Log) {
+    double span = std::max(std::log10(hi / lo), 0.1);
+    padded = {lo / std::pow(10.0, kMargin * span), hi * std::pow(10.0, kMargin * span)};
+  } else {
+    double span = hi - lo > 0 ? hi - lo : std::max(1.0, std::abs(hi));
+    padded = nice_limits(lo - kMargin * span, hi + kMargin * span, 40);
+  }
+  return {spec.min.value_or(padded.first), spec.max.value_or(padded.second)};
 }
 
 std::vector<double> map_levels(const Map& map) {
@@ -286,17 +307,20 @@ FigureLayout layout_once(const Figure& fig, const RenderOptions& opt, const Text
 }
 
 FigureLayout layout_figure(const Figure& fig, const RenderOptions& opt, const TextMeasure& m) {
-  // A legend that would hide data gets room: the y axis is extended upward
-  // until the data sit below it (only for axes without a fixed maximum).
+  // A legend with no free spot gets room: the y axis is extended upward by
+  // the legend's height (only for axes without a fixed maximum).
   Figure f = fig;
+  std::vector<bool> free_top(f.panels.size());
+  for (std::size_t i = 0; i < f.panels.size(); ++i) free_top[i] = !f.panels[i].y.max;
   for (int attempt = 0;; ++attempt) {
     FigureLayout lay = layout_once(f, opt, m);
     bool changed = false;
-    for (std::size_t i = 0; i < f.panels.size() && attempt < 1; ++i) {
+    for (std::size_t i = 0; i < f.panels.size() && attempt < 2; ++i) {
       Axes& ax = f.panels[i];
       const PanelLayout& p = lay.panels[i];
-      if (!p.has_legend || p.legend_hits == 0 || ax.y.max || ax.legend != LegendPlace::Best) continue;
-      double frac = std::min(0.6, (p.legend.h + 0.8 * lay.font_px) / p.plot.h);
+      if (!p.has_legend || p.legend_hits == 0 || ax.legend != LegendPlace::Best) continue;
+      if (!free_top[i]) continue;
+      double frac = std::min(0.45, (p.legend.h + 0.6 * lay.font_px) / p.plot.h);
       if (ax.y.scale == Scale::Log) {
         double llo = std::log10(p.y.lo), lhi = std::log10(p.y.hi);
         ax.y.max = std::pow(10.0, llo + (lhi - llo) / (1 - frac));
@@ -304,12 +328,6 @@ FigureLayout layout_figure(const Figure& fig, const RenderOptions& opt, const Te
         ax.y.max = p.y.lo + (p.y.hi - p.y.lo) / (1 - frac);
       }
       if (!ax.y.min) ax.y.min = p.y.lo;
-      // Round the new top to a tick value so the frame still ends on a tick.
-      Ticks t = make_ticks(ax.y.scale, *ax.y.min, *ax.y.max, 6);
-      if (ax.y.scale == Scale::Linear && t.major.size() >= 2) {
-        double step = t.major[1] - t.major[0];
-        ax.y.max = std::ceil(*ax.y.max / step - 1e-9) * step;
-      }
       changed = true;
     }
     if (!changed) return lay;
@@ -350,8 +368,6 @@ FigureLayout layout_once(const Figure& fig, const RenderOptions& opt, const Text
       const Axes& ax = fig.panels[i];
       PanelPlan& pl = plans[i];
       pl.yticks = fitted_ticks(m, ax.y, pl.lo_y, pl.hi_y, est_h, F, false);
-      if (pass == 0 && !ax.map && snap_to_ticks(ax.y, pl.yticks, pl.lo_y, pl.hi_y))
-        pl.yticks = fitted_ticks(m, ax.y, pl.lo_y, pl.hi_y, est_h, F, false);
       std::string ylabel = with_multiplier(ax.y.label, pl.yticks.multiplier);
       Margins& mg = pl.margin;
       mg.left = sz.pad() + (ylabel.empty() ? 0 : text_height(m, ylabel, LF) + sz.gap()) +
@@ -366,8 +382,6 @@ FigureLayout layout_once(const Figure& fig, const RenderOptions& opt, const Text
       } else {
         // The last x tick label may stick out half its width past the frame.
         Ticks xt = fitted_ticks(m, ax.x, pl.lo_x, pl.hi_x, est_w, F, true);
-        if (pass == 0 && snap_to_ticks(ax.x, xt, pl.lo_x, pl.hi_x))
-          xt = fitted_ticks(m, ax.x, pl.lo_x, pl.hi_x, est_w, F, true);
         double half = xt.labels.empty() ? 0 : measure_text(m, xt.labels.back(), F).width / 2;
         mg.right = std::max(0.6 * F, half + sz.pad());
       }
@@ -385,6 +399,15 @@ FigureLayout layout_once(const Figure& fig, const RenderOptions& opt, const Text
     else if (pass >= 1) break;
   }
   lay.width = static_cast<int>(std::lround(panel_w * n));
+  if (!fig.title.empty()) {
+    // Shrunk to fit if the figure is narrower than the title.
+    double px = LF, room = lay.width - 2 * sz.pad();
+    double w = measure_text(m, fig.title, px).width;
+    if (w > room) px *= room / w;
+    TextItem t = place_text(m, fig.title, px, lay.width / 2.0, sz.pad(), HAlign::Center, VAlign::Top);
+    top += t.box.h + sz.gap();
+    lay.texts.push_back(std::move(t));
+  }
   if (plot_w < 4 * F) throw Error(fmt::format("plot: figure '{}' is too narrow for its labels ({} px panels)",
                                               fig.name, panel_w));
   double plot_h = plot_w * aspect;
@@ -451,7 +474,7 @@ FigureLayout layout_once(const Figure& fig, const RenderOptions& opt, const Text
                                      HAlign::Center, VAlign::Top));
       }
     }
-    layout_legend(ax, m, sz, p);
+    layout_legend(ax, m, sz, opt.marker_px / 2, p);
     lay.panels.push_back(std::move(p));
   }
   return lay;
@@ -464,6 +487,7 @@ std::vector<std::pair<std::string, std::string>> overlapping_texts(const FigureL
     for (const auto& t : p.texts) all.push_back(&t);
     for (const auto& e : p.legend_entries) all.push_back(&e.label);
   }
+  for (const auto& t : lay.texts) all.push_back(&t);
   std::vector<std::pair<std::string, std::string>> out;
   for (std::size_t i = 0; i < all.size(); ++i)
     for (std::size_t j = i + 1; j < all.size(); ++j)

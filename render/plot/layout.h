@@ -98,6 +98,7 @@ struct FigureLayout {
   int width = 0, height = 0;
   double font_px = 28;
   std::vector<PanelLayout> panels;
+  std::vector<TextItem> texts;  // figure-wide text (the title)
 };
 
 // Places every element of `fig`. Throws hopperflow::Error if a panel has no
@@ -112,8 +113,8 @@ std::pair<double, double> axis_limits(const Axes& ax, bool x_axis);
 // for a diverging map.
 std::vector<double> map_levels(const Map& map);
 
-// Every pair of texts whose boxes overlap (indices into all texts of the
-// layout, panel by panel, followed by legend labels); empty for a good layout.
+// Every pair of texts whose boxes overlap (all texts of the layout: panel by
+// panel, then legend labels, then the figure's own); empty for a good layout.
 std::vector<std::pair<std::string, std::string>> overlapping_texts(const FigureLayout& lay);
 
 }  // namespace hopperflow::render::plot

@@ -13,6 +13,7 @@
 #include "render/draw.h"
 #include "render/gl_context.h"
 #include "render/plot/rich_text.h"
+#include "render/plot/surface.h"
 
 namespace hopperflow::render::plot {
 
@@ -80,9 +81,35 @@ double split_cell_value(double v00, double v10, double v01, double v11, double t
   return tri(0, 1, v01, 0, 0, v00);                                  // left
 }
 
+// Surface on a GL canvas (the PNG path).
+class GlSurface : public Surface {
+ public:
+  GlSurface(Canvas& c, const FontMeasure& m) : c_(c), m_(m) {}
+  void line(Vec2 a, Vec2 b, double width, Color color) override { c_.line(a, b, width, color); }
+  void polyline(std::span<const Vec2> pts, double width, Color color, bool closed) override {
+    c_.polyline(pts, width, color, closed);
+  }
+  void polygon(std::span<const Vec2> v, Color color) override {  // convex: a fan
+    for (std::size_t i = 1; i + 1 < v.size(); ++i) c_.triangle(v[0], v[i], v[i + 1], color);
+  }
+  void circle(Vec2 centre, double r, Color color) override { c_.circle(centre, r, color); }
+  void ring(Vec2 centre, double r, double width, Color color) override { c_.circle_outline(centre, r, width, color); }
+  void rect(Vec2 p0, Vec2 p1, Color color) override { c_.rect(p0, p1, color); }
+  void rect_outline(Vec2 p0, Vec2 p1, double width, Color color) override { c_.rect_outline(p0, p1, width, color); }
+  void image(const Image& img, Vec2 p0, Vec2 p1) override { c_.image(img, p0, p1); }
+  void text(std::string_view utf8, double px, Vec2 origin, Color color, bool vertical) override {
+    c_.text(m_.font(px), utf8, origin, color,
+            {.h = render::HAlign::Left, .v = render::VAlign::Baseline, .rotated = vertical});
+  }
+
+ private:
+  Canvas& c_;
+  const FontMeasure& m_;
+};
+
 class Painter {
  public:
-  Painter(Canvas& c, const FontMeasure& m, const RenderOptions& opt) : c_(c), m_(m), opt_(opt) {
+  Painter(Surface& c, const FontMeasure& m, const RenderOptions& opt) : c_(c), m_(m), opt_(opt) {
     unit_ = opt.font_px / 28.0;
   }
 
@@ -93,10 +120,9 @@ class Painter {
     double pen = 0;
     for (const auto& run : parse_rich_text(t.markup)) {
       double rpx = t.px * run_scale(run.level), rise = run_rise(run.level) * t.px;
-      render::Font& f = m_.font(rpx);
       Vec2 at = t.vertical ? Vec2{t.baseline_x - rise, t.baseline_y - pen} : Vec2{t.baseline_x + pen, t.baseline_y - rise};
-      c_.text(f, run.text, at, t.color, {.h = render::HAlign::Left, .v = render::VAlign::Baseline, .rotated = t.vertical});
-      pen += f.measure(run.text).width;
+      c_.text(run.text, rpx, at, t.color, t.vertical);
+      pen += m_.extent(run.text, rpx).width;
     }
   }
 
@@ -135,16 +161,14 @@ class Painter {
   void marker(Vec2 p, Marker kind, double size, Color color, bool filled) {
     double r = size / 2, w = u(2.5);
     auto poly = [&](std::vector<Vec2> v) {
-      if (filled)
-        for (std::size_t i = 1; i + 1 < v.size(); ++i) c_.triangle(v[0], v[i], v[i + 1], color);
-      else
-        c_.polyline(v, w, color, true);
+      if (filled) c_.polygon(v, color);
+      else c_.polyline(v, w, color, true);
     };
     switch (kind) {
       case Marker::None: return;
       case Marker::Circle:
         if (filled) c_.circle(p, r, color);
-        else c_.circle_outline(p, r - w / 2, w, color);
+        else c_.ring(p, r - w / 2, w, color);
         return;
       case Marker::Square: {
         double h = r * 0.86;
@@ -166,8 +190,9 @@ class Painter {
   void series(const Series& s, const PanelLayout& p) {
     std::size_t n = std::min(s.x.size(), s.y.size());
     double lw = s.kind == SeriesKind::Fit ? opt_.line_px * 0.8 : opt_.line_px;
-    // Error bars first, under the markers.
-    for (std::size_t i = 0; i < n && i < s.yerr.size(); ++i) {
+    // Error bands or bars first, under the lines and markers.
+    if (s.error_band) band(s, p);
+    for (std::size_t i = 0; i < n && i < s.yerr.size() && !s.error_band; ++i) {
       double e = s.yerr[i];
       if (!(e > 0) || !p.x.in_range(s.x[i]) || !p.y.in_range(s.y[i])) continue;
       double px = p.x.to_px(s.x[i]);
@@ -244,19 +269,20 @@ class Painter {
     // centre, centre = mean of the corners), so the isolines drawn below are
     // exactly the band edges. Outside the box centres the edge values continue.
     const Rect& b = p.plot;
-    int w = std::max(1, static_cast<int>(std::lround(b.w))), h = std::max(1, static_cast<int>(std::lround(b.h)));
+    const double k = c_.raster_scale();
+    int w = std::max(1, static_cast<int>(std::lround(b.w * k))), h = std::max(1, static_cast<int>(std::lround(b.h * k)));
     Image img(w, h, {0, 0, 0, 0});
     auto value = [&](int ix, int iy) {
       return m.values[static_cast<std::size_t>(std::clamp(iy, 0, m.ny - 1)) * m.nx + std::clamp(ix, 0, m.nx - 1)];
     };
     const double sx = m.nx > 1 ? m.nx - 1 : 1e-9, sy = m.ny > 1 ? m.ny - 1 : 1e-9;
     for (int py = 0; py < h; ++py) {
-      double y = p.y.from_px(b.y + py + 0.5);
+      double y = p.y.from_px(b.y + (py + 0.5) / k);
       double fy = std::clamp((y - m.y0) / (m.y1 - m.y0) * m.ny - 0.5, 0.0, sy);
       int iy = std::min(static_cast<int>(fy), std::max(0, m.ny - 2));
       double ty = std::clamp(fy - iy, 0.0, 1.0);
       for (int px = 0; px < w; ++px) {
-        double x = p.x.from_px(b.x + px + 0.5);
+        double x = p.x.from_px(b.x + (px + 0.5) / k);
         double fx = std::clamp((x - m.x0) / (m.x1 - m.x0) * m.nx - 0.5, 0.0, sx);
         int ix = std::min(static_cast<int>(fx), std::max(0, m.nx - 2));
         double tx = std::clamp(fx - ix, 0.0, 1.0);
@@ -277,7 +303,7 @@ class Painter {
                static_cast<std::uint8_t>(std::lround(c.b * 255)), 255};
       }
     }
-    c_.image(img, {b.x, b.y}, {b.x + w, b.y + h});
+    c_.image(img, {b.x, b.y}, {b.x + w / k, b.y + h / k});
     // Isolines on the band edges (not the outermost ones, which bound the data).
     render::ScalarGrid grid;
     grid.nx = m.nx, grid.ny = m.ny;
@@ -337,7 +363,28 @@ class Painter {
   }
 
  private:
-  Canvas& c_;
+  // The one-sigma band y ± yerr of a line, translucent, cut to the plot box.
+  void band(const Series& s, const PanelLayout& p) {
+    std::size_t n = std::min({s.x.size(), s.y.size(), s.yerr.size()});
+    Color fill = s.style.color;
+    fill.a *= 0.22f;
+    const Rect& b = p.plot;
+    auto corner = [&](std::size_t i, double v) {
+      double y = p.y.scale == Scale::Log && v <= 0 ? b.bottom() : p.y.to_px(v);
+      return Vec2{p.x.to_px(s.x[i]), std::clamp(y, b.y, b.bottom())};
+    };
+    for (std::size_t i = 0; i + 1 < n; ++i) {
+      std::size_t j = i + 1;
+      if (!(s.yerr[i] > 0) || !(s.yerr[j] > 0) || !p.x.in_range(s.x[i]) || !p.x.in_range(s.x[j]) ||
+          !std::isfinite(s.y[i]) || !std::isfinite(s.y[j]))
+        continue;
+      Vec2 q[4] = {corner(i, s.y[i] + s.yerr[i]), corner(j, s.y[j] + s.yerr[j]), corner(j, s.y[j] - s.yerr[j]),
+                   corner(i, s.y[i] - s.yerr[i])};
+      c_.polygon(q, fill);
+    }
+  }
+
+  Surface& c_;
   const FontMeasure& m_;
   RenderOptions opt_;
   double unit_ = 1;
@@ -345,13 +392,9 @@ class Painter {
 
 }  // namespace
 
-Image render_figure(const Figure& fig, const RenderOptions& options) {
-  FontMeasure measure;
-  FigureLayout lay = layout_figure(fig, options, measure);
-  GlContext gl(lay.width, lay.height, {.samples = 4});
-  Canvas canvas(gl);
-  canvas.clear({1, 1, 1, 1});
-  Painter paint(canvas, measure, options);
+void paint_figure(const Figure& fig, const FigureLayout& lay, const RenderOptions& options, const FontMeasure& measure,
+                  Surface& surface) {
+  Painter paint(surface, measure, options);
   for (std::size_t i = 0; i < fig.panels.size(); ++i) {
     const Axes& ax = fig.panels[i];
     const PanelLayout& p = lay.panels[i];
@@ -365,6 +408,17 @@ Image render_figure(const Figure& fig, const RenderOptions& options) {
     if (p.has_legend) paint.legend(ax, p);
     for (const auto& t : p.texts) paint.text(t);
   }
+  for (const auto& t : lay.texts) paint.text(t);
+}
+
+Image render_figure(const Figure& fig, const RenderOptions& options) {
+  FontMeasure measure;
+  FigureLayout lay = layout_figure(fig, options, measure);
+  GlContext gl(lay.width, lay.height, {.samples = 4});
+  Canvas canvas(gl);
+  canvas.clear({1, 1, 1, 1});
+  GlSurface surface(canvas, measure);
+  paint_figure(fig, lay, options, measure, surface);
   return canvas.read();
 }
 

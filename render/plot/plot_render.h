@@ -6,6 +6,8 @@
 //
 //   render::Image img = plot::render_figure(fig, plot::RenderOptions{.width = 1200});
 //   render::write_png("figs/fig04.png", img);
+#include <memory>
+
 #include "render/image.h"
 #include "render/plot/figure.h"
 #include "render/plot/layout.h"
@@ -25,8 +27,15 @@ class FontMeasure : public TextMeasure {
   std::unique_ptr<Impl> impl_;
 };
 
+class Surface;
+
 // Lays out and renders `fig`. Throws hopperflow::Error if the figure has
 // nothing to plot or no GL context can be made.
 Image render_figure(const Figure& fig, const RenderOptions& options);
+
+// Draws an already laid-out `fig` onto any surface (surface.h): what
+// render_figure does on GL, and the vector formats on theirs.
+void paint_figure(const Figure& fig, const FigureLayout& lay, const RenderOptions& options, const FontMeasure& measure,
+                  Surface& surface);
 
 }  // namespace hopperflow::render::plot

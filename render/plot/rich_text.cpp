@@ -46,6 +46,15 @@ std::vector<TextRun> parse_rich_text(std::string_view s) {
   return runs;
 }
 
+std::string escape_rich_text(std::string_view plain) {
+  std::string out;
+  for (char c : plain) {
+    if (c == '_' || c == '^') out += '\\';
+    out += c;
+  }
+  return out;
+}
+
 std::string plain_text(std::string_view markup) {
   std::string out;
   for (const auto& run : parse_rich_text(markup)) out += run.text;

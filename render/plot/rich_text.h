@@ -23,6 +23,9 @@ std::vector<TextRun> parse_rich_text(std::string_view markup);
 // The markup with the markers removed ("σ_{yy}" -> "σyy"), for CSV headers and logs.
 std::string plain_text(std::string_view markup);
 
+// Plain text as markup that shows it literally ("A4.5_seed1" -> "A4.5\_seed1"), for file names in labels.
+std::string escape_rich_text(std::string_view plain);
+
 // Size and vertical offset of a run relative to the base font size, in ems.
 inline double run_scale(int level) { return level == 0 ? 1.0 : 0.7; }
 // Upward baseline shift of a run, in ems of the base font.

@@ -171,4 +171,8 @@ TEST(RichText, SubAndSuperscripts) {
   auto r4 = parse_rich_text("x_σ");  // a bare marker takes one whole UTF-8 code point
   ASSERT_EQ(r4.size(), 2u);
   EXPECT_EQ(r4[1].text, "σ");
+  // A file name shown literally: escaped, it parses back to itself as one baseline run.
+  auto r5 = parse_rich_text(escape_rich_text("A4.5_seed1^2"));
+  ASSERT_EQ(r5.size(), 1u);
+  EXPECT_EQ(r5[0], (TextRun{"A4.5_seed1^2", 0}));
 }
