@@ -17,6 +17,7 @@
 #include "render/image.h"
 #include "render/plot/layout.h"
 #include "render/plot/plot_render.h"
+#include "figures_files.h"
 #include "figures_synthetic.h"
 
 namespace fs = std::filesystem;
@@ -25,20 +26,8 @@ using namespace hopperflow::render;
 
 namespace {
 
-fs::path fresh_dir(const std::string& name) {
-  // HOPPER_FIGURES_KEEP=DIR keeps the output for looking at it.
-  const char* keep = std::getenv("HOPPER_FIGURES_KEEP");
-  fs::path dir = keep ? fs::path(keep) / name : fs::temp_directory_path() / ("hopper_figures_test_" + name);
-  fs::remove_all(dir);
-  return dir;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+fs::path fresh_dir(const std::string& name) { return figtest::fresh_dir("figures_test_" + name); }
+using figtest::slurp;
 
 // Rows of a CSV (comment lines and the header dropped), split at commas.
 std::vector<std::vector<std::string>> csv_rows(const std::string& text) {
@@ -61,6 +50,23 @@ std::vector<std::vector<std::string>> csv_rows(const std::string& text) {
   }
   return rows;
 }
+
+// (width, extra text scale) as `hopper figures --width W --scale S` sets them.
+std::vector<std::pair<plot::RenderOptions, std::string>> user_sizes() {
+  std::vector<std::pair<plot::RenderOptions, std::string>> out;
+  for (auto [width, scale] : {std::pair{1200, 1.0}, {1200, 1.5}, {800, 1.0}, {2400, 1.0}}) {
+    plot::RenderOptions opt;
+    double k = width / 1200.0;
+    opt.width = width;
+    opt.map_panel_width = static_cast<int>(600 * k);
+    opt.font_px *= k * scale;
+    opt.line_px *= k * scale;
+    opt.marker_px *= k * scale;
+    out.emplace_back(opt, fmt::format("width {} scale {}", width, scale));
+  }
+  return out;
+}
+
 
 const figures::FigurePlan& plan_number(const std::vector<figures::FigurePlan>& plans, int n) {
   for (const auto& p : plans)
@@ -196,17 +202,12 @@ TEST(Figures, AllRunsCloggedSaysSo) {
 TEST(Figures, NoOverlappingOrClippedLabels) {
   auto plans = figures::plan_figures(figtest::synthetic_sweep({4, 5, 6, 7, 8}));
   plot::FontMeasure measure;
-  // (width, extra text scale) as `hopper figures --width W --scale S` sets them.
-  for (auto [width, scale] : {std::pair{1200, 1.0}, {1200, 1.5}, {800, 1.0}, {2400, 1.0}}) {
-    plot::RenderOptions opt;
-    double k = width / 1200.0;
-    opt.width = width;
-    opt.map_panel_width = static_cast<int>(600 * k);
-    opt.font_px *= k * scale;
+  for (const auto& [opt, what] : user_sizes()) {
     for (const auto& p : plans) {
       auto lay = plot::layout_figure(*p.figure, opt, measure);
       auto clashes = plot::overlapping_texts(lay);
-      for (const auto& [a, b] : clashes) ADD_FAILURE() << p.name << ": '" << a << "' overlaps '" << b << "'";
+      for (const auto& [a, b] : clashes)
+        ADD_FAILURE() << p.name << " (" << what << "): '" << a << "' overlaps '" << b << "'";
       for (const auto& panel : lay.panels) {
         auto check = [&](const plot::TextItem& t) {
           EXPECT_GE(t.box.x, 0) << p.name << " " << t.markup;
@@ -261,21 +262,6 @@ std::vector<plot::Rect> data_boxes(const plot::Axes& ax, const plot::PanelLayout
     }
   }
   return boxes;
-}
-
-std::vector<std::pair<plot::RenderOptions, std::string>> user_sizes() {
-  std::vector<std::pair<plot::RenderOptions, std::string>> out;
-  for (auto [width, scale] : {std::pair{1200, 1.0}, {1200, 1.5}, {800, 1.0}, {2400, 1.0}}) {
-    plot::RenderOptions opt;
-    double k = width / 1200.0;
-    opt.width = width;
-    opt.map_panel_width = static_cast<int>(600 * k);
-    opt.font_px *= k * scale;
-    opt.line_px *= k * scale;
-    opt.marker_px *= k * scale;
-    out.emplace_back(opt, fmt::format("width {} scale {}", width, scale));
-  }
-  return out;
 }
 
 }  // namespace

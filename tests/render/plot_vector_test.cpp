@@ -15,6 +15,7 @@
 #include "render/image.h"
 #include "render/plot/figure_file.h"
 #include "render/plot/plot_render.h"
+#include "figures_files.h"
 
 namespace fs = std::filesystem;
 using namespace hopperflow;
@@ -24,18 +25,11 @@ using namespace hopperflow::render::plot;
 namespace {
 
 fs::path fresh_dir(const std::string& name) {
-  fs::path dir = fs::temp_directory_path() / ("hopper_plot_vector_" + name);
-  fs::remove_all(dir);
+  fs::path dir = hopperflow::figtest::fresh_dir("plot_vector_" + name);
   fs::create_directories(dir);
   return dir;
 }
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using hopperflow::figtest::slurp;
 
 int run(const std::string& cmd) { return std::system((cmd + " > /dev/null 2>&1").c_str()); }
 
