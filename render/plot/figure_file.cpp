@@ -12,11 +12,13 @@
 #include <cctype>
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 #include "core/error.h"
 #include "render/plot/layout.h"
 #include "render/plot/plot_csv.h"
 #include "render/plot/plot_render.h"
+#include "render/plot/rich_text.h"
 #include "render/plot/surface.h"
 
 namespace hopperflow::render::plot {
@@ -138,9 +140,20 @@ class SvgSurface : public Surface {
         "xlink:href=\"data:image/png;base64,{}\"/>\n",
         num(p0.x), num(p0.y), num(p1.x - p0.x), num(p1.y - p0.y), base64(png_bytes(img)));
   }
-  void text(std::string_view utf8, double px, Vec2 o, Color color, bool vertical) override {
+  void text(std::string_view utf8, double px, Vec2 o, Color color, bool vertical,
+            std::span<const double> advances) override {
+    // One x per character pins every glyph where the layout put it; vertical
+    // text is laid out along x and turned about its origin.
     std::string rotate = vertical ? fmt::format(" transform=\"rotate(-90 {} {})\"", num(o.x), num(o.y)) : "";
-    out += fmt::format("<text x=\"{}\" y=\"{}\" font-size=\"{}\"{}{}>{}</text>\n", num(o.x), num(o.y), num(px),
+    std::string xs;
+    double pen = o.x;
+    for (double a : advances) {
+      if (!xs.empty()) xs += ' ';
+      xs += num(pen);
+      pen += a;
+    }
+    if (xs.empty()) xs = num(o.x);
+    out += fmt::format("<text x=\"{}\" y=\"{}\" font-size=\"{}\"{}{}>{}</text>\n", xs, num(o.y), num(px),
                        paint("fill", color), rotate, xml_escape(utf8));
   }
   double raster_scale() const override { return kVectorRasterScale; }
@@ -240,15 +253,31 @@ class CairoSurface : public Surface {
     cairo_restore(cr_);
     cairo_surface_destroy(s);
   }
-  void text(std::string_view utf8, double px, Vec2 o, Color color, bool vertical) override {
-    std::string s(utf8);
+  void text(std::string_view utf8, double px, Vec2 o, Color color, bool vertical,
+            std::span<const double> advances) override {
+    // Glyphs at the layout's advances, each cluster mapped to its character so
+    // the PDF's text extracts as written.
+    std::vector<cairo_glyph_t> glyphs;
+    std::vector<cairo_text_cluster_t> clusters;
+    double pen = 0;
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < utf8.size(); ++k) {
+      std::size_t n = utf8_length(utf8, i);
+      char32_t cp = utf8_to_u32(utf8.substr(i, n)).front();
+      glyphs.push_back({FT_Get_Char_Index(face_, cp), pen, 0});
+      clusters.push_back({static_cast<int>(n), 1});
+      pen += k < advances.size() ? advances[k] : 0;
+      i += n;
+    }
+    if (glyphs.empty()) return;
     cairo_save(cr_);
     cairo_set_font_size(cr_, px);
     cairo_translate(cr_, o.x, o.y);
     if (vertical) cairo_rotate(cr_, -std::numbers::pi / 2);
-    cairo_move_to(cr_, 0, 0);
     set_source(cr_, color);
-    cairo_show_text(cr_, s.c_str());
+    cairo_show_text_glyphs(cr_, utf8.data(), static_cast<int>(utf8.size()), glyphs.data(),
+                           static_cast<int>(glyphs.size()), clusters.data(), static_cast<int>(clusters.size()),
+                           cairo_text_cluster_flags_t{});
     cairo_restore(cr_);
   }
   double raster_scale() const override { return kVectorRasterScale; }

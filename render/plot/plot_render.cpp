@@ -97,7 +97,8 @@ class GlSurface : public Surface {
   void rect(Vec2 p0, Vec2 p1, Color color) override { c_.rect(p0, p1, color); }
   void rect_outline(Vec2 p0, Vec2 p1, double width, Color color) override { c_.rect_outline(p0, p1, width, color); }
   void image(const Image& img, Vec2 p0, Vec2 p1) override { c_.image(img, p0, p1); }
-  void text(std::string_view utf8, double px, Vec2 origin, Color color, bool vertical) override {
+  void text(std::string_view utf8, double px, Vec2 origin, Color color, bool vertical,
+            std::span<const double>) override {
     c_.text(m_.font(px), utf8, origin, color,
             {.h = render::HAlign::Left, .v = render::VAlign::Baseline, .rotated = vertical});
   }
@@ -121,8 +122,11 @@ class Painter {
     for (const auto& run : parse_rich_text(t.markup)) {
       double rpx = t.px * run_scale(run.level), rise = run_rise(run.level) * t.px;
       Vec2 at = t.vertical ? Vec2{t.baseline_x - rise, t.baseline_y - pen} : Vec2{t.baseline_x + pen, t.baseline_y - rise};
-      c_.text(run.text, rpx, at, t.color, t.vertical);
-      pen += m_.extent(run.text, rpx).width;
+      std::vector<double> advances;
+      for (std::size_t i = 0; i < run.text.size(); i += utf8_length(run.text, i))
+        advances.push_back(m_.extent(run.text.substr(i, utf8_length(run.text, i)), rpx).width);
+      c_.text(run.text, rpx, at, t.color, t.vertical, advances);
+      for (double a : advances) pen += a;
     }
   }
 

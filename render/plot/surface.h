@@ -31,7 +31,11 @@ class Surface {
   virtual void image(const Image& img, Vec2 p0, Vec2 p1) = 0;
   // One run of plain UTF-8 text in DejaVu Sans at `px` em size, its baseline
   // starting at `origin`; `vertical` text reads upward (rotated 90° ccw).
-  virtual void text(std::string_view utf8, double px, Vec2 origin, Color color, bool vertical) = 0;
+  // `advances` holds the pen advance of each code point as the layout measured
+  // it (FreeType, hinted), so vector surfaces place every glyph where the
+  // layout expects it rather than by their own (unhinted) metrics.
+  virtual void text(std::string_view utf8, double px, Vec2 origin, Color color, bool vertical,
+                    std::span<const double> advances) = 0;
   // Pixels per layout pixel of rasters drawn onto this surface (vector
   // surfaces ask for finer map rasters so they stay sharp when zoomed).
   virtual double raster_scale() const { return 1.0; }
