@@ -3,7 +3,7 @@
 set -euo pipefail
 PKGS=(g++ cmake ninja-build pkg-config
       libeigen3-dev libfmt-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
-      libhdf5-dev libpng-dev libfreetype-dev fonts-dejavu-core libcairo2-dev poppler-utils
+      libhdf5-dev libpng-dev libfreetype-dev fonts-dejavu-core libcairo2-dev poppler-utils python3
       libosmesa6-dev libegl-dev libgl-dev mesa-utils
       libavcodec-dev libavformat-dev libswscale-dev libavutil-dev
       libgtest-dev libgmock-dev libbenchmark-dev)
