@@ -18,7 +18,10 @@ struct BatchResult {
   std::vector<std::pair<std::string, std::string>> failed;  // (file, message) with keep_going
 };
 
-// Opens and analyses every file, then analyze_sweep. A file that fails throws
+// Opens and analyses every file, then analyze_sweep. A directory holding a
+// summary.json is earlier `hopper analyze` output: its runs are read back as
+// analysed then (the per-run options of that analysis hold; `options` only
+// sets the sweep fits). A file that fails throws
 // its message (always naming the file) unless `keep_going`, in which case it
 // is recorded in `failed`; throws if no file is left. `log` (optional) gets
 // one line per analysed file with its time.

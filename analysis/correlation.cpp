@@ -99,11 +99,12 @@ std::vector<Eigen::MatrixXd> block_gram(const Eigen::MatrixXd& fluct,
 }
 
 std::vector<double> spatial_correlation(const std::vector<Eigen::MatrixXd>& gram, std::span<const int> pick,
-                                        int columns, int rows, Axis axis) {
+                                        int columns, int rows, Axis axis, SpatialNorm norm) {
   if (gram.empty()) return {};
   Eigen::MatrixXd G = Eigen::MatrixXd::Zero(gram[0].rows(), gram[0].cols());
   for (int b : pick) G += gram[b];
   const int steps = axis == Axis::y ? rows : columns;
+  const bool downward = norm == SpatialNorm::start_box_downward && axis == Axis::y;
   std::vector<double> C(steps, kNaN);
   for (int s = 0; s < steps; ++s) {
     double acc = 0.0;
@@ -113,9 +114,9 @@ std::vector<double> spatial_correlation(const std::vector<Eigen::MatrixXd>& gram
         const int r2 = axis == Axis::y ? r + s : r, c2 = axis == Axis::x ? c + s : c;
         if (r2 >= rows || c2 >= columns) continue;
         const int a = r * columns + c, b = r2 * columns + c2;
-        const double norm = std::sqrt(G(a, a) * G(b, b));
-        if (!(norm > 0)) continue;
-        acc += G(a, b) / norm;
+        const double denom = norm == SpatialNorm::geometric ? std::sqrt(G(a, a) * G(b, b)) : downward ? G(b, b) : G(a, a);
+        if (!(denom > 0)) continue;
+        acc += G(a, b) / denom;
         ++pairs;
       }
     if (pairs) C[s] = acc / pairs;

@@ -48,11 +48,18 @@ std::vector<double> autocorrelation(const std::vector<LaggedSums>& sums, std::sp
 std::vector<Eigen::MatrixXd> block_gram(const Eigen::MatrixXd& fluct,
                                         const std::vector<std::pair<Eigen::Index, Eigen::Index>>& blocks);
 
-// Eq. (space) along `axis` in box steps s = 0..(rows-1 | columns-1): mean over
-// region box pairs (r, r+s) of G(r, r+s) / sqrt(G(r,r) G(r+s,r+s)), G summed
-// over the picked blocks. Pairs with a zero-variance box are skipped.
+// Eq. (space) along `axis` in box steps s = 0..(rows-1 | columns-1), over
+// region box pairs (r, r+s) with G summed over the picked blocks:
+//  * SpatialNorm::start_box (the paper's Eq. space, the default): mean over
+//    pairs of G(r, r+s) / G(r, r) — each pair divided by Σ_t Δ² of its
+//    starting box r, the box at the lower coordinate (below, or left of,
+//    its partner);
+//  * SpatialNorm::start_box_downward: the same with the upper box as the
+//    start (separations counted down from the top); along x as start_box;
+//  * SpatialNorm::geometric: mean of G(r, r+s) / sqrt(G(r,r) G(r+s,r+s)).
+// Pairs whose normalising box has no variance are skipped.
 std::vector<double> spatial_correlation(const std::vector<Eigen::MatrixXd>& gram, std::span<const int> pick,
-                                        int columns, int rows, Axis axis);
+                                        int columns, int rows, Axis axis, SpatialNorm norm = SpatialNorm::start_box);
 
 // First x where y drops to `level` or below, linearly interpolated between
 // the samples around the crossing; nullopt if y never reaches it.

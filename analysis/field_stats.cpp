@@ -1,5 +1,7 @@
 #include "analysis/field_stats.h"
 
+#include <optional>
+
 namespace hopperflow::analysis {
 
 int field_index(Quantity q) {
@@ -49,36 +51,58 @@ FieldMaps FieldAccumulator::maps() const {
   return m;
 }
 
+bool is_wall_box(const FieldGrid& grid, int ix, int iy, double reach) {
+  const double eps = 1e-9 * grid.box;
+  const double left = ix * grid.box, right = (ix + 1) * grid.box;
+  const double bottom = iy * grid.box, top = (iy + 1) * grid.box;
+  return left < reach - eps || right > grid.width - reach + eps || bottom < reach - eps ||
+         top > grid.height - reach + eps;
+}
+
 namespace {
 
-double d_dx(const FieldGrid& g, const std::vector<double>& f, int ix, int iy) {
-  const int a = ix > 0 ? ix - 1 : ix, b = ix < g.nx - 1 ? ix + 1 : ix;
-  return b > a ? (f[g.index(b, iy)] - f[g.index(a, iy)]) / ((b - a) * g.box) : 0.0;
+// Finite difference of f at box (ix, iy) along (dx, dy) using only boxes off
+// the wall boxes; nullopt when neither neighbour is usable.
+std::optional<double> derivative(const FieldGrid& g, const std::vector<double>& f, int ix, int iy, int dx, int dy,
+                                 double reach) {
+  auto usable = [&](int x, int y) { return x >= 0 && y >= 0 && x < g.nx && y < g.ny && !is_wall_box(g, x, y, reach); };
+  const bool lo = usable(ix - dx, iy - dy), hi = usable(ix + dx, iy + dy), mid = usable(ix, iy);
+  const double a = lo ? f[g.index(ix - dx, iy - dy)] : 0, b = hi ? f[g.index(ix + dx, iy + dy)] : 0;
+  const double c = f[g.index(ix, iy)];
+  if (lo && hi) return (b - a) / (2 * g.box);
+  if (hi && mid) return (b - c) / g.box;
+  if (lo && mid) return (c - a) / g.box;
+  return std::nullopt;
 }
 
-double d_dy(const FieldGrid& g, const std::vector<double>& f, int ix, int iy) {
-  const int a = iy > 0 ? iy - 1 : iy, b = iy < g.ny - 1 ? iy + 1 : iy;
-  return b > a ? (f[g.index(ix, b)] - f[g.index(ix, a)]) / ((b - a) * g.box) : 0.0;
-}
+struct Mean {
+  double sum = 0;
+  int n = 0;
+  void add(std::optional<double> v) {
+    if (v) sum += *v, ++n;
+  }
+  double value() const { return n ? sum / n : kNaN; }
+};
 
 }  // namespace
 
-MomentumBalance momentum_balance(const FieldMaps& maps, const Region& region, double mass_per_area, double g) {
+MomentumBalance momentum_balance(const FieldMaps& maps, const Region& region, double mass_per_area, double g,
+                                 double wall_reach) {
   const FieldGrid& grid = maps.grid;
-  double dxy = 0, dyx = 0, dyy = 0, phi = 0;
+  Mean dxy, dyx, dyy;
+  double phi = 0;
   for (int iy = region.iy0; iy <= region.iy1; ++iy)
     for (int ix = region.ix0; ix <= region.ix1; ++ix) {
-      dxy += d_dx(grid, maps.sxy, ix, iy);
-      dyx += d_dx(grid, maps.syx, ix, iy);
-      dyy += d_dy(grid, maps.syy, ix, iy);
+      dxy.add(derivative(grid, maps.sxy, ix, iy, 1, 0, wall_reach));
+      dyx.add(derivative(grid, maps.syx, ix, iy, 1, 0, wall_reach));
+      dyy.add(derivative(grid, maps.syy, ix, iy, 0, 1, wall_reach));
       phi += maps.phi[grid.index(ix, iy)];
     }
-  const double n = region.boxes();
   MomentumBalance mb;
-  mb.dx_sxy.value = dxy / n;
-  mb.dx_syx.value = dyx / n;
-  mb.dy_syy.value = dyy / n;
-  mb.phi = phi / n;
+  mb.dx_sxy.value = dxy.value();
+  mb.dx_syx.value = dyx.value();
+  mb.dy_syy.value = dyy.value();
+  mb.phi = phi / region.boxes();
   mb.mass_per_area = mass_per_area;
   mb.weight_density.value = mb.phi * mass_per_area * g;
   return mb;

@@ -41,10 +41,23 @@ class FieldAccumulator {
   std::int64_t frames_ = 0;
 };
 
-// Momentum balance of time-averaged maps over the region: centred finite
-// differences (one-sided at the grid edge) averaged over region boxes; the
-// weight density φ · mass_per_area · g with φ the region's mean area fraction.
-// Errors are left NaN (the caller adds block errors).
-MomentumBalance momentum_balance(const FieldMaps& maps, const Region& region, double mass_per_area, double g);
+// Momentum balance of time-averaged maps over the region: finite differences
+// averaged over region boxes; the weight density φ · mass_per_area · g with φ
+// the region's mean area fraction. Errors are left NaN (the caller adds block
+// errors).
+//
+// Stencils stay off wall boxes — boxes reaching within `wall_reach` (the
+// largest disk diameter) of a side wall, the base or the top: a disk there
+// can touch the wall, and the box stress holds only disk–disk impulses, not
+// the wall's share, so |σ| there reads low. Each derivative is centred where
+// both neighbours are off the wall boxes, one-sided (box and its off-wall
+// neighbour) where one is not, and the box is left out of that average where
+// neither is.
+MomentumBalance momentum_balance(const FieldMaps& maps, const Region& region, double mass_per_area, double g,
+                                 double wall_reach);
+
+// True when box (ix, iy) reaches within `wall_reach` of a side wall, the
+// base or the top of the grid (or is cut by the domain edge).
+bool is_wall_box(const FieldGrid& grid, int ix, int iy, double wall_reach);
 
 }  // namespace hopperflow::analysis

@@ -49,11 +49,12 @@ double initial_lambda(std::span<const double> s, std::span<const double> C) {
 }  // namespace
 
 SpatialCorrelation measure_spatial(Quantity q, Axis axis, const std::vector<Eigen::MatrixXd>& gram, int cols, int rows,
-                                   double box, double beta, const std::vector<std::vector<int>>& samples) {
+                                   double box, double beta, const std::vector<std::vector<int>>& samples,
+                                   SpatialNorm norm) {
   SpatialCorrelation sc;
   sc.quantity = q;
   sc.axis = axis;
-  sc.C = spatial_correlation(gram, all_blocks(static_cast<int>(gram.size())), cols, rows, axis);
+  sc.C = spatial_correlation(gram, all_blocks(static_cast<int>(gram.size())), cols, rows, axis, norm);
   for (std::size_t s = 0; s < sc.C.size(); ++s) sc.separation.push_back(s * box);
   const double guess = initial_lambda(sc.separation, sc.C);
   sc.fixed_beta = fit_stretched_exponential(sc.separation, sc.C, beta, true, guess);
@@ -64,7 +65,7 @@ SpatialCorrelation measure_spatial(Quantity q, Axis axis, const std::vector<Eige
   std::vector<std::vector<double>> reps(sc.C.size());
   std::vector<double> lam_fixed, lam_free, beta_free, l04, l1e;
   for (const auto& smp : samples) {
-    const auto C = spatial_correlation(gram, smp, cols, rows, axis);
+    const auto C = spatial_correlation(gram, smp, cols, rows, axis, norm);
     for (std::size_t k = 0; k < C.size(); ++k) reps[k].push_back(C[k]);
     const double g = initial_lambda(sc.separation, C);
     const auto ff = fit_stretched_exponential(sc.separation, C, beta, true, g);

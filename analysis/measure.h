@@ -24,6 +24,7 @@ Autocorrelation measure_autocorrelation(Quantity q, const Eigen::MatrixXd& fluct
 // fits (β fixed at `beta`, β free), λ_0.4 and the 1/e length, each with a
 // bootstrap error (every resample is refitted).
 SpatialCorrelation measure_spatial(Quantity q, Axis axis, const std::vector<Eigen::MatrixXd>& gram, int columns,
-                                   int rows, double box, double beta, const std::vector<std::vector<int>>& samples);
+                                   int rows, double box, double beta, const std::vector<std::vector<int>>& samples,
+                                   SpatialNorm norm = SpatialNorm::start_box);
 
 }  // namespace hopperflow::analysis

@@ -72,6 +72,7 @@ inline constexpr std::string_view name(Quantity q) {
 // whole box lies at least wall_margin away from both side walls.
 struct Region {
   double y0 = 35.0, y1 = 70.0, wall_margin = 2.0;
+  bool from_top = false;  // y0, y1 came from AnalysisOptions::region_from_top
   int ix0 = 0, ix1 = -1, iy0 = 0, iy1 = -1;
   int columns() const { return ix1 - ix0 + 1; }
   int rows() const { return iy1 - iy0 + 1; }
@@ -124,9 +125,21 @@ struct StretchedExpFit {
 enum class Axis { y, x };
 inline constexpr std::string_view name(Axis a) { return a == Axis::y ? "y" : "x"; }
 
+// Normalisation of the equal-time spatial correlation (correlation.h).
+// start_box is the paper's Eq. (space); geometric is symmetric in the pair
+// and bounded by 1 (Cauchy–Schwarz), so a pair whose boxes fluctuate by
+// different amounts (v_y fluctuates more low in the column) is not weighted
+// by the start box's variance.
+enum class SpatialNorm { start_box, start_box_downward, geometric };
+inline constexpr std::string_view name(SpatialNorm n) {
+  constexpr std::string_view s[] = {"paper", "paper-downward", "geometric"};
+  return s[static_cast<int>(n)];
+}
+
 // Equal-time spatial correlation, Eq. (space), along one axis: box pairs
 // (r, r + s·ê) with both boxes in the region, C(s) the mean over such pairs of
-// Σ_t Δ(r)Δ(r+s) / sqrt(Σ_t Δ(r)² Σ_t Δ(r+s)²).
+// Σ_t Δ(r)Δ(r+s) / Σ_t Δ(r)² (the paper's, SpatialNorm::start_box) or of
+// Σ_t Δ(r)Δ(r+s) / sqrt(Σ_t Δ(r)² Σ_t Δ(r+s)²) (SpatialNorm::geometric).
 struct SpatialCorrelation {
   Quantity quantity = Quantity::vy;
   Axis axis = Axis::y;
@@ -167,6 +180,7 @@ struct RunAnalysis {
   std::uint64_t seed = 0;
   double tau = kNaN;                    // frame window [time]
   double t_begin = kNaN, t_end = kNaN;  // analysed time span (after discard) [time]
+  double discard = kNaN;                // transient dropped [time]
   std::int64_t frames = 0;              // frames analysed
   Region region;
 
@@ -209,6 +223,8 @@ struct EnsemblePoint {
   std::array<Value, 5> tau_01;       // per kQuantities
   std::array<Value, 5> lambda_y;     // fixed-β λ along y per kQuantities
   std::array<Value, 5> lambda_04_y;  // λ_0.4 along y per kQuantities
+  std::array<Value, 5> lambda_free_y;  // λ of the two-parameter fit along y per kQuantities
+  std::array<Value, 5> beta_free_y;    // β of the two-parameter fit along y per kQuantities
   Value y_s;                         // scaling length of the v_y correlation along y [d]
   Value dx_sxy, dy_syy, weight_density;
 };
@@ -217,6 +233,18 @@ struct EnsemblePoint {
 // errors; the A0 uncertainty is propagated into p's error).
 struct PowerLawFit {
   std::string quantity;  // "lambda_vy", "lambda_syy", "tau_sxy"
+  Fit fit;               // params {"prefactor", "exponent"}
+};
+
+// One power law of the side-by-side comparison (paper Fig. 13 and its
+// alternatives): which length, which A0, which openings.
+struct PowerLawVariant {
+  std::string quantity;  // "lambda_vy", "lambda_syy", "tau_sxy"
+  std::string method;    // fit_fixed_beta, fit_free_beta, crossing_0.4 (λ); crossing_0.1 (τ)
+  std::string a0_mode;   // "fitted" (A0 of the same openings' v_flow line) or "fixed" (AnalysisOptions::fixed_a0)
+  std::string window;    // "all" openings, or "paper": the slowest AnalysisOptions::window_count from window_v_min up
+  Value a0;              // A0 used [d]
+  std::vector<double> openings;  // openings that entered the fit [d]
   Fit fit;               // params {"prefactor", "exponent"}
 };
 
@@ -233,6 +261,15 @@ struct SweepAnalysis {
   Value A0;                                // -c0 / c1: opening where v_flow extrapolates to 0 [d]
   std::vector<QuadraticFit> tau_vs_inv_v;  // per kQuantities
   std::vector<PowerLawFit> power_laws;     // lambda_vy, lambda_syy, tau_sxy vs A - A0
+  // Every length method × A0 (fitted, fixed) × window (all, paper), the
+  // three of power_laws among them (fit_fixed_beta, fitted, all).
+  std::vector<PowerLawVariant> power_law_variants;
+  std::vector<double> window_openings;  // the openings of the paper's window (ascending)
+  Value A0_window;                      // A0 from the window's openings only [d]
+  // Where the shear-stress gradient overtakes the pressure gradient (paper
+  // Fig. 3): the opening at which −∂xσxy = −∂yσyy, from a weighted line
+  // through (∂yσyy − ∂xσxy)(A); the note says if it lies outside the openings.
+  Value crossover_A;
   std::vector<std::string> warnings;       // e.g. ensemble members differing in more than the seed
 };
 
@@ -245,6 +282,7 @@ struct AnalysisOptions {
   double max_lag = 10.0;                       // largest autocorrelation lag [time]
   bool max_lag_auto = true;              // lower max_lag to half a block when the run is short (false: fail instead)
   double beta = 0.55;                    // fixed stretched-exponential exponent
+  SpatialNorm spatial_norm = SpatialNorm::start_box;  // Eq. (space) as written; see SpatialNorm
   double top_fraction = 0.1;             // fraction of disks kept as frequent colliders
   int blocks = 10;                       // contiguous time blocks (block averages, bootstrap)
   int bootstrap = 200;                   // bootstrap resamples of the blocks
@@ -253,6 +291,13 @@ struct AnalysisOptions {
   std::int64_t chunk_frames = 512;       // frames read per chunk (memory bound)
   double clog_time = 10.0;               // no exit for this long before the end: the run clogged [time]
   bool keep_clogged = false;             // average clogged runs into their ensembles anyway
+  // The region counted down from the insertion line y = H (box.height), the
+  // paper's "y = 35 to 70" read as depth below the top: y in [H - d1, H - d0].
+  // Overrides region_y0/1 when set.
+  std::optional<double> region_from_top0, region_from_top1;
+  double fixed_a0 = 2.2;      // the paper's A0, for the fixed-A0 power laws [d]
+  double window_v_min = 0.60; // the paper's slowest flow rate [d/time] ...
+  int window_count = 5;       // ... and its number of rates: the paper's window
 };
 
 // Analyses one run (streams its fields in chunks). Throws hopperflow::Error
@@ -271,5 +316,7 @@ RunAnalysis analyze_run(const io::RunReader& run, const AnalysisOptions& options
 //   auto sweep = analysis::analyze_sweep(std::move(runs));
 //   if (sweep.A0.available()) fmt::print("A0 = {}\n", sweep.A0.value);
 SweepAnalysis analyze_sweep(std::vector<RunAnalysis> runs, bool keep_clogged = false);
+// The same with the sweep settings of `options` (keep_clogged, fixed_a0, the window).
+SweepAnalysis analyze_sweep(std::vector<RunAnalysis> runs, const AnalysisOptions& options);
 
 }  // namespace hopperflow::analysis

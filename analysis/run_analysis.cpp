@@ -124,6 +124,7 @@ RunAnalysis analyze_run(const io::RunReader& run, const AnalysisOptions& opt) {
   const auto& times = run.frame_times();
   if (nframes <= 0 || times.empty()) throw Error(fmt::format("{}: the run holds no complete frames", file));
   const double discard = opt.discard.value_or(scene.discard);
+  out.discard = discard;
   const double t_end = times.back() + out.tau;
   const auto exits = run.read_series("exits");
   std::vector<double> at_outlet = run.read_series("reflections");
@@ -164,8 +165,11 @@ RunAnalysis analyze_run(const io::RunReader& run, const AnalysisOptions& opt) {
                     "the max lag); lower --max-lag, --blocks or --discard",
                     file, used, used * out.tau, discard, max_lag * out.tau, opt.blocks, need, need * out.tau));
 
-  out.region = make_region(run.grid(), opt.region_y0.value_or(scene.region_y0), opt.region_y1.value_or(scene.region_y1),
-                           opt.wall_margin.value_or(scene.wall_margin), file);
+  double y0 = opt.region_y0.value_or(scene.region_y0), y1 = opt.region_y1.value_or(scene.region_y1);
+  const bool from_top = opt.region_from_top0 && opt.region_from_top1;
+  if (from_top) y0 = scene.height - *opt.region_from_top1, y1 = scene.height - *opt.region_from_top0;
+  out.region = make_region(run.grid(), y0, y1, opt.wall_margin.value_or(scene.wall_margin), file);
+  out.region.from_top = from_top;
   out.t_begin = times[f0];
   out.t_end = t_end;
   out.frames = used;
@@ -187,18 +191,19 @@ RunAnalysis analyze_run(const io::RunReader& run, const AnalysisOptions& opt) {
   out.flux = block_value((exits_before(used) - exits_before(0)) / (used * out.tau), flux_blocks);
 
   // Momentum balance from the time-averaged maps, errors from the block maps.
-  double mass = 0, area = 0;
+  double mass = 0, area = 0, wall_reach = 0;
   for (double r : run.radius()) {
+    wall_reach = std::max(wall_reach, 2 * r);
     mass += disk_mass(scene, 2 * r);
     area += M_PI * r * r;
   }
   const double mass_per_area = area > 0 ? mass / area : kNaN;
   const double g = norm(scene.gravity);
-  out.momentum = momentum_balance(out.fields, out.region, mass_per_area, g);
+  out.momentum = momentum_balance(out.fields, out.region, mass_per_area, g, wall_reach);
   {
     std::vector<double> dxy, dyx, dyy, w;
     for (const auto& m : sf.block_maps) {
-      const auto mb = momentum_balance(m, out.region, mass_per_area, g);
+      const auto mb = momentum_balance(m, out.region, mass_per_area, g, wall_reach);
       dxy.push_back(mb.dx_sxy.value);
       dyx.push_back(mb.dx_syx.value);
       dyy.push_back(mb.dy_syy.value);
@@ -219,9 +224,9 @@ RunAnalysis analyze_run(const io::RunReader& run, const AnalysisOptions& opt) {
     out.autocorrelation.push_back(measure_autocorrelation(kQuantities[q], X, blocks, max_lag, out.tau, samples));
     const auto gram = block_gram(X, blocks);
     along_y.push_back(measure_spatial(kQuantities[q], Axis::y, gram, out.region.columns(), out.region.rows(),
-                                      run.grid().box, opt.beta, samples));
+                                      run.grid().box, opt.beta, samples, opt.spatial_norm));
     along_x.push_back(measure_spatial(kQuantities[q], Axis::x, gram, out.region.columns(), out.region.rows(),
-                                      run.grid().box, opt.beta, samples));
+                                      run.grid().box, opt.beta, samples, opt.spatial_norm));
     X.resize(0, 0);  // release the series as soon as it is used
   }
   out.spatial = std::move(along_y);

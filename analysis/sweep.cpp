@@ -3,6 +3,7 @@
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <functional>
 #include <cmath>
 #include <optional>
 #include <string>
@@ -76,6 +77,21 @@ struct Series {
   }
 };
 
+// The x where a weighted line through (x, y) crosses zero, with its error
+// from the same line fitted about the mean x, where intercept and slope are
+// uncorrelated, so plain propagation is exact to first order.
+Value zero_of_line(const Series& v, std::string_view what) {
+  double mean_x = 0;
+  for (double a : v.x) mean_x += a;
+  mean_x = v.x.empty() ? 0 : mean_x / v.x.size();
+  std::vector<double> centred;
+  for (double a : v.x) centred.push_back(a - mean_x);
+  const Fit c = fit_polynomial(centred, v.y, v.weights(), 1);
+  if (!c.converged || c.params[1] == 0) return {kNaN, kNaN, fmt::format("{} fit failed: {}", what, c.message)};
+  // x0 = mean_x - m/s, σ² = (σm/s)² + (m σs/s²)².
+  const double m = c.params[0], sl = c.params[1];
+  return {mean_x - m / sl, std::hypot(c.errors[0] / sl, m * c.errors[1] / (sl * sl)), {}};
+}
 
 // The paper's region is where the time-averaged flow is uniform. If the dense
 // column ends inside the chosen region (a dilute, accelerating zone above the
@@ -102,6 +118,13 @@ std::optional<std::string> region_uniformity_warning(const RunAnalysis& r) {
 }  // namespace
 
 SweepAnalysis analyze_sweep(std::vector<RunAnalysis> runs, bool keep_clogged) {
+  AnalysisOptions o;
+  o.keep_clogged = keep_clogged;
+  return analyze_sweep(std::move(runs), o);
+}
+
+SweepAnalysis analyze_sweep(std::vector<RunAnalysis> runs, const AnalysisOptions& opt) {
+  const bool keep_clogged = opt.keep_clogged;
   SweepAnalysis sw;
   std::stable_sort(runs.begin(), runs.end(), [](const RunAnalysis& a, const RunAnalysis& b) {
     return a.opening != b.opening ? a.opening < b.opening : a.seed < b.seed;
@@ -162,6 +185,14 @@ SweepAnalysis analyze_sweep(std::vector<RunAnalysis> runs, bool keep_clogged) {
         const auto* s = r.space(Q, Axis::y);
         return s ? s->lambda_04 : Value{kNaN, kNaN, "no spatial correlation"};
       });
+      e.lambda_free_y[q] = over_members(R, e.members, [Q](const RunAnalysis& r) {
+        const auto* s = r.space(Q, Axis::y);
+        return s ? s->free_beta.lambda : Value{kNaN, kNaN, "no spatial correlation"};
+      });
+      e.beta_free_y[q] = over_members(R, e.members, [Q](const RunAnalysis& r) {
+        const auto* s = r.space(Q, Axis::y);
+        return s ? s->free_beta.beta : Value{kNaN, kNaN, "no spatial correlation"};
+      });
     }
     e.y_s = over_members(R, e.members, [](const RunAnalysis& r) {
       const auto* s = r.space(Quantity::vy, Axis::y);
@@ -172,29 +203,11 @@ SweepAnalysis analyze_sweep(std::vector<RunAnalysis> runs, bool keep_clogged) {
     e.weight_density = over_members(R, e.members, [](const RunAnalysis& r) { return r.momentum.weight_density; });
   }
 
-  // v_flow = c0 + c1 A and A0 = -c0/c1. The error of A0 comes from the same
-  // line fitted about the mean opening, where intercept and slope are
-  // uncorrelated, so plain propagation is exact to first order.
+  // v_flow = c0 + c1 A and A0 = -c0/c1.
   Series v;
   for (const auto& e : sw.ensembles) v.add(e.opening, e.v_flow);
-  {
-    double mean_a = 0;
-    for (double a : v.x) mean_a += a;
-    mean_a = v.x.empty() ? 0 : mean_a / v.x.size();
-    std::vector<double> centred;
-    for (double a : v.x) centred.push_back(a - mean_a);
-    Fit c = fit_polynomial(centred, v.y, v.weights(), 1);
-    Fit raw = fit_polynomial(v.x, v.y, v.weights(), 1);
-    sw.v_flow_linear = raw;
-    if (c.converged && c.params[1] != 0) {
-      // With x centred the intercept m (v at mean A) and slope s are uncorrelated:
-      // A0 = mean_A - m/s, σ² = (σm/s)² + (m σs/s²)².
-      const double m = c.params[0], s = c.params[1];
-      sw.A0 = {mean_a - m / s, std::hypot(c.errors[0] / s, m * c.errors[1] / (s * s)), {}};
-    } else {
-      sw.A0 = {kNaN, kNaN, fmt::format("v_flow(A) fit failed: {}", c.message)};
-    }
-  }
+  sw.v_flow_linear = fit_polynomial(v.x, v.y, v.weights(), 1);
+  sw.A0 = zero_of_line(v, "v_flow(A)");
 
   for (std::size_t q = 0; q < kQuantities.size(); ++q) {
     Series t;
@@ -203,39 +216,99 @@ SweepAnalysis analyze_sweep(std::vector<RunAnalysis> runs, bool keep_clogged) {
     sw.tau_vs_inv_v.back().fit.names = {"a", "b", "c"};
   }
 
-  // Power laws against A - A0; the A0 error enters the exponent error by
-  // refitting at A0 ± σ(A0) and adding half the spread in quadrature.
-  auto power_law = [&](std::string name, auto get) {
-    PowerLawFit p;
-    p.quantity = std::move(name);
-    if (!sw.A0.available()) {
-      p.fit = fit_power_law({}, {}, {});
-      p.fit.message = "A0 not available: " + sw.A0.note;
-      sw.power_laws.push_back(std::move(p));
-      return;
+  // The paper's window: the `window_count` slowest flows from window_v_min up
+  // (v_flow within one error of it or above).
+  std::vector<const EnsemblePoint*> slow;
+  for (const auto& e : sw.ensembles)
+    if (e.v_flow.available() && e.v_flow.value + (std::isfinite(e.v_flow.error) ? e.v_flow.error : 0) >= opt.window_v_min)
+      slow.push_back(&e);
+  std::stable_sort(slow.begin(), slow.end(),
+                   [](const EnsemblePoint* a, const EnsemblePoint* b) { return a->v_flow.value < b->v_flow.value; });
+  if (slow.size() > static_cast<std::size_t>(std::max(0, opt.window_count))) slow.resize(std::max(0, opt.window_count));
+  for (const auto* e : slow) sw.window_openings.push_back(e->opening);
+  std::sort(sw.window_openings.begin(), sw.window_openings.end());
+  auto in_window = [&](const EnsemblePoint& e) {
+    return std::find(sw.window_openings.begin(), sw.window_openings.end(), e.opening) != sw.window_openings.end();
+  };
+  {
+    Series w;
+    for (const auto& e : sw.ensembles)
+      if (in_window(e)) w.add(e.opening, e.v_flow);
+    sw.A0_window = zero_of_line(w, "v_flow(A) over the window");
+  }
+
+  // Crossover of the two gradients: D(A) = ∂yσyy − ∂xσxy = (−∂xσxy) − (−∂yσyy).
+  {
+    Series d;
+    for (const auto& e : sw.ensembles)
+      if (e.dx_sxy.available() && e.dy_syy.available())
+        d.add(e.opening, {e.dy_syy.value - e.dx_sxy.value, std::hypot(e.dx_sxy.error, e.dy_syy.error), {}});
+    sw.crossover_A = zero_of_line(d, "(dy_syy - dx_sxy)(A)");
+    if (sw.crossover_A.available() && !d.x.empty()) {
+      const auto [lo, hi] = std::minmax_element(d.x.begin(), d.x.end());
+      if (sw.crossover_A.value < *lo || sw.crossover_A.value > *hi)
+        sw.crossover_A.note = fmt::format("extrapolated: outside the measured openings {:g}..{:g}", *lo, *hi);
     }
-    auto fit_at = [&](double a0) {
+  }
+
+  // Power laws against A - A0; the A0 error (fitted A0 only) enters the
+  // exponent error by refitting at A0 ± σ(A0) and adding half the spread in
+  // quadrature.
+  auto power_law = [&](const Value& a0, bool window, auto get) {
+    if (!a0.available()) {
+      Fit f = fit_power_law({}, {}, {});
+      f.message = "A0 not available: " + a0.note;
+      return std::pair{f, std::vector<double>{}};
+    }
+    auto fit_at = [&](double a, std::vector<double>* used) {
       Series s;
-      for (const auto& e : sw.ensembles) s.add(e.opening - a0, get(e));
+      for (const auto& e : sw.ensembles)
+        if (!window || in_window(e)) {
+          const std::size_t before = s.x.size();
+          s.add(e.opening - a, get(e));
+          if (used && s.x.size() > before) used->push_back(e.opening);
+        }
       return fit_power_law(s.x, s.y, s.weights());
     };
-    p.fit = fit_at(sw.A0.value);
-    if (p.fit.converged && sw.A0.error > 0) {
-      const Fit lo = fit_at(sw.A0.value - sw.A0.error), hi = fit_at(sw.A0.value + sw.A0.error);
+    std::vector<double> used;
+    Fit f = fit_at(a0.value, &used);
+    if (f.converged && a0.error > 0) {
+      const Fit lo = fit_at(a0.value - a0.error, nullptr), hi = fit_at(a0.value + a0.error, nullptr);
       if (lo.converged && hi.converged) {
-        const double dp = 0.5 * std::abs(hi.params[1] - lo.params[1]);
-        p.fit.errors[1] = std::hypot(p.fit.errors[1], dp);
+        f.errors[1] = std::hypot(f.errors[1], 0.5 * std::abs(hi.params[1] - lo.params[1]));
       } else {
-        p.fit.errors[1] = kNaN;
-        p.fit.message += "; exponent error unknown (A0 ± error leaves too few points)";
+        f.errors[1] = kNaN;
+        f.message += "; exponent error unknown (A0 ± error leaves too few points)";
       }
     }
-    sw.power_laws.push_back(std::move(p));
+    return std::pair{f, used};
   };
   const auto iq = [](Quantity q) { return static_cast<std::size_t>(q); };
-  power_law("lambda_vy", [&](const EnsemblePoint& e) { return e.lambda_y[iq(Quantity::vy)]; });
-  power_law("lambda_syy", [&](const EnsemblePoint& e) { return e.lambda_y[iq(Quantity::syy)]; });
-  power_law("tau_sxy", [&](const EnsemblePoint& e) { return e.tau_01[iq(Quantity::sxy)]; });
+  using Getter = std::function<Value(const EnsemblePoint&)>;
+  struct Law {
+    const char* quantity;
+    const char* method;
+    Getter get;
+  };
+  const std::vector<Law> laws = {
+      {"lambda_vy", "fit_fixed_beta", [&](const EnsemblePoint& e) { return e.lambda_y[iq(Quantity::vy)]; }},
+      {"lambda_syy", "fit_fixed_beta", [&](const EnsemblePoint& e) { return e.lambda_y[iq(Quantity::syy)]; }},
+      {"tau_sxy", "crossing_0.1", [&](const EnsemblePoint& e) { return e.tau_01[iq(Quantity::sxy)]; }},
+      {"lambda_vy", "fit_free_beta", [&](const EnsemblePoint& e) { return e.lambda_free_y[iq(Quantity::vy)]; }},
+      {"lambda_syy", "fit_free_beta", [&](const EnsemblePoint& e) { return e.lambda_free_y[iq(Quantity::syy)]; }},
+      {"lambda_vy", "crossing_0.4", [&](const EnsemblePoint& e) { return e.lambda_04_y[iq(Quantity::vy)]; }},
+      {"lambda_syy", "crossing_0.4", [&](const EnsemblePoint& e) { return e.lambda_04_y[iq(Quantity::syy)]; }},
+  };
+  const Value fixed{opt.fixed_a0, 0.0, {}};
+  for (const bool window : {false, true})
+    for (const bool fitted : {true, false})
+      for (std::size_t k = 0; k < laws.size(); ++k) {
+        const Value& a0 = fitted ? (window ? sw.A0_window : sw.A0) : fixed;
+        auto [f, used] = power_law(a0, window, laws[k].get);
+        if (k < 3 && fitted && !window) sw.power_laws.push_back({laws[k].quantity, f});
+        sw.power_law_variants.push_back({laws[k].quantity, laws[k].method, fitted ? "fitted" : "fixed",
+                                         window ? "paper" : "all", a0, std::move(used), std::move(f)});
+      }
   return sw;
 }
 

@@ -3,6 +3,7 @@
 #include <fmt/core.h>
 #include <fmt/os.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 
@@ -14,8 +15,15 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
+// A coordinate made as k · step (lag time, separation, box centre): printed
+// with 12 significant digits so 3 · 0.05 reads 0.15, not 0.15000000000000002.
+struct Coord {
+  double v;
+};
+
 // One CSV file: header first, then rows; numbers in shortest round-trip
-// form, NaN as "nan", text quoted when it holds a comma or quote.
+// form (coordinates to 12 digits), NaN as "nan", text quoted when it holds a
+// comma or quote.
 class Csv {
  public:
   Csv(const fs::path& path, std::string_view header) : path_(path), out_(path) {
@@ -35,6 +43,7 @@ class Csv {
 
  private:
   static std::string cell(double v) { return fmt::format("{}", v); }
+  static std::string cell(Coord c) { return fmt::format("{:.12g}", c.v); }
   static std::string cell(std::int64_t v) { return fmt::format("{}", v); }
   static std::string cell(int v) { return fmt::format("{}", v); }
   static std::string cell(std::uint64_t v) { return fmt::format("{}", v); }
@@ -52,6 +61,16 @@ class Csv {
 };
 
 json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+// Openings as "6;7;8" (one CSV cell).
+std::string openings_text(const std::vector<double>& a) {
+  std::string s;
+  for (double x : a) {
+    if (!s.empty()) s += ';';
+    s += fmt::format("{:g}", x);
+  }
+  return s;
+}
 
 json value_json(const Value& v) {
   json j{{"value", number(v.value)}, {"error", number(v.error)}};
@@ -80,11 +99,13 @@ json run_json(const RunAnalysis& r) {
          {"tau", r.tau},
          {"t_begin", r.t_begin},
          {"t_end", r.t_end},
+         {"discard", number(r.discard)},
          {"frames", r.frames},
          {"region",
           {{"y0", r.region.y0},
            {"y1", r.region.y1},
            {"wall_margin", r.region.wall_margin},
+           {"from_top", r.region.from_top},
            {"ix", {r.region.ix0, r.region.ix1}},
            {"iy", {r.region.iy0, r.region.iy1}}}},
          {"v_flow", value_json(r.v_flow)},
@@ -131,6 +152,8 @@ json ensemble_json(const EnsemblePoint& e, const std::vector<RunAnalysis>& runs)
     j["tau_01"][n] = value_json(e.tau_01[q]);
     j["lambda_y"][n] = value_json(e.lambda_y[q]);
     j["lambda_04_y"][n] = value_json(e.lambda_04_y[q]);
+    j["lambda_free_y"][n] = value_json(e.lambda_free_y[q]);
+    j["beta_free_y"][n] = value_json(e.beta_free_y[q]);
   }
   return j;
 }
@@ -139,21 +162,37 @@ json ensemble_json(const EnsemblePoint& e, const std::vector<RunAnalysis>& runs)
 
 json summary_json(const SweepAnalysis& sw, const AnalysisOptions& o,
                   const std::vector<std::pair<std::string, std::string>>& failed) {
-  auto opt = [](const std::optional<double>& v) { return v ? json(*v) : json("from each run's scene"); };
   json j;
-  j["options"] = {{"region_y0", opt(o.region_y0)},
-                  {"region_y1", opt(o.region_y1)},
-                  {"wall_margin", opt(o.wall_margin)},
-                  {"discard", opt(o.discard)},
+  // A setting not given on the command line is the runs' own scene value:
+  // that value, or the list of distinct values when the runs differ.
+  auto opt = [&](const std::optional<double>& v, auto of_run) {
+    if (v) return json(*v);
+    std::vector<double> seen;
+    for (const auto& r : sw.runs)
+      if (std::find(seen.begin(), seen.end(), of_run(r)) == seen.end()) seen.push_back(of_run(r));
+    if (seen.size() == 1) return json(seen[0]);
+    json a = json::array();
+    for (double x : seen) a.push_back(number(x));
+    return a;
+  };
+  j["options"] = {{"region_y0", opt(o.region_y0, [](const RunAnalysis& r) { return r.region.y0; })},
+                  {"region_y1", opt(o.region_y1, [](const RunAnalysis& r) { return r.region.y1; })},
+                  {"region_from_top", o.region_from_top0 ? json{*o.region_from_top0, *o.region_from_top1} : json(nullptr)},
+                  {"wall_margin", opt(o.wall_margin, [](const RunAnalysis& r) { return r.region.wall_margin; })},
+                  {"discard", opt(o.discard, [](const RunAnalysis& r) { return r.discard; })},
                   {"max_lag", o.max_lag},
                   {"beta", o.beta},
+                  {"spatial_norm", std::string(name(o.spatial_norm))},
                   {"top_fraction", o.top_fraction},
                   {"blocks", o.blocks},
                   {"bootstrap", o.bootstrap},
                   {"bootstrap_seed", o.bootstrap_seed},
                   {"chain_windows", o.chain_windows},
                   {"clog_time", o.clog_time},
-                  {"keep_clogged", o.keep_clogged}};
+                  {"keep_clogged", o.keep_clogged},
+                  {"fixed_a0", o.fixed_a0},
+                  {"window_v_min", o.window_v_min},
+                  {"window_count", o.window_count}};
   j["units"] = {{"length", "d (small-disk diameter)"},
                 {"time", "sqrt(d/g)"},
                 {"velocity", "d / sqrt(d/g)"},
@@ -168,6 +207,18 @@ json summary_json(const SweepAnalysis& sw, const AnalysisOptions& o,
   s["A0"] = value_json(sw.A0);
   for (const auto& q : sw.tau_vs_inv_v) s["tau_vs_inv_v_flow"][std::string(name(q.quantity))] = fit_json(q.fit);
   for (const auto& p : sw.power_laws) s["power_laws"][p.quantity] = fit_json(p.fit);
+  s["A0_window"] = value_json(sw.A0_window);
+  s["window_openings"] = sw.window_openings;
+  s["crossover_A"] = value_json(sw.crossover_A);
+  s["power_law_variants"] = json::array();
+  for (const auto& p : sw.power_law_variants)
+    s["power_law_variants"].push_back({{"quantity", p.quantity},
+                                       {"method", p.method},
+                                       {"a0_mode", p.a0_mode},
+                                       {"window", p.window},
+                                       {"a0", value_json(p.a0)},
+                                       {"openings", p.openings},
+                                       {"fit", fit_json(p.fit)}});
   j["warnings"] = sw.warnings;
   j["failed"] = json::array();
   for (const auto& [file, why] : failed) j["failed"].push_back({{"file", file}, {"error", why}});
@@ -183,11 +234,11 @@ void write_tables(const SweepAnalysis& sw, const AnalysisOptions& options, const
     Csv t(dir / "runs.csv",
           "run,opening_d,funnel_angle_deg,seed,tau_time,t_begin_time,t_end_time,frames,region_y0_d,region_y1_d,wall_margin_d,"
           "region_columns,region_rows,v_flow_d_per_time,v_flow_err_d_per_time,flux_per_time,flux_err_per_time,"
-          "clogged_at_time");
+          "clogged_at_time,region_from_top");
     for (const auto& r : sw.runs)
       t.row(r.path, r.opening, r.funnel_angle, r.seed, r.tau, r.t_begin, r.t_end, r.frames, r.region.y0, r.region.y1,
             r.region.wall_margin, r.region.columns(), r.region.rows(), r.v_flow.value, r.v_flow.error, r.flux.value,
-            r.flux.error, r.clogged_at);
+            r.flux.error, r.clogged_at, r.region.from_top);
   }
   {
     Csv t(dir / "fields.csv",
@@ -198,7 +249,7 @@ void write_tables(const SweepAnalysis& sw, const AnalysisOptions& options, const
       for (int iy = 0; iy < f.grid.ny; ++iy)
         for (int ix = 0; ix < f.grid.nx; ++ix) {
           const auto c = f.grid.index(ix, iy);
-          t.row(r.path, r.opening, ix, iy, f.grid.x_center(ix), f.grid.y_center(iy), f.count[c], f.vx[c], f.vy[c],
+          t.row(r.path, r.opening, ix, iy, Coord{f.grid.x_center(ix)}, Coord{f.grid.y_center(iy)}, f.count[c], f.vx[c], f.vy[c],
                 f.sxx[c], f.sxy[c], f.syx[c], f.syy[c], f.phi[c], f.ncoll[c]);
         }
     }
@@ -208,7 +259,7 @@ void write_tables(const SweepAnalysis& sw, const AnalysisOptions& options, const
     for (const auto& r : sw.runs)
       for (const auto& a : r.autocorrelation)
         for (std::size_t k = 0; k < a.C.size(); ++k)
-          t.row(r.path, r.opening, name(a.quantity), a.lag[k], a.C[k], a.C_err[k]);
+          t.row(r.path, r.opening, name(a.quantity), Coord{a.lag[k]}, a.C[k], a.C_err[k]);
   }
   {
     Csv t(dir / "timescales.csv", "run,opening_d,quantity,tau_01_time,tau_01_err_time,note");
@@ -221,7 +272,7 @@ void write_tables(const SweepAnalysis& sw, const AnalysisOptions& options, const
     for (const auto& r : sw.runs)
       for (const auto& s : r.spatial)
         for (std::size_t k = 0; k < s.C.size(); ++k)
-          t.row(r.path, r.opening, name(s.quantity), name(s.axis), s.separation[k], s.C[k], s.C_err[k]);
+          t.row(r.path, r.opening, name(s.quantity), name(s.axis), Coord{s.separation[k]}, s.C[k], s.C_err[k]);
   }
   {
     Csv t(dir / "lengths.csv", "run,opening_d,quantity,axis,method,lambda_d,lambda_err_d,beta,beta_err,converged,note");
@@ -239,8 +290,8 @@ void write_tables(const SweepAnalysis& sw, const AnalysisOptions& options, const
   }
   {
     Csv t(dir / "momentum_balance.csv",
-          "run,opening_d,dx_sxy_mg_per_d2,dx_sxy_err,dx_syx_mg_per_d2,dx_syx_err,dy_syy_mg_per_d2,dy_syy_err,"
-          "weight_density_mg_per_d2,weight_density_err,phi,mass_per_area_m_per_d2");
+          "run,opening_d,dx_sxy_mg_per_d2,dx_sxy_err_mg_per_d2,dx_syx_mg_per_d2,dx_syx_err_mg_per_d2,dy_syy_mg_per_d2,"
+          "dy_syy_err_mg_per_d2,weight_density_mg_per_d2,weight_density_err_mg_per_d2,phi,mass_per_area_m_per_d2");
     for (const auto& r : sw.runs) {
       const auto& m = r.momentum;
       t.row(r.path, r.opening, m.dx_sxy.value, m.dx_sxy.error, m.dx_syx.value, m.dx_syx.error, m.dy_syy.value,
@@ -252,6 +303,7 @@ void write_tables(const SweepAnalysis& sw, const AnalysisOptions& options, const
           "run,opening_d,windows,windows_with_positions,top_fraction,mean_size,largest_mean,largest_err,largest_ever,"
           "stress_fraction,stress_fraction_err,collision_fraction,collision_fraction_err,orientation_deg,"
           "orientation_err_deg,overlap,overlap_err,lifetime_time,lifetime_err_time");
+    // largest_mean/largest_err/largest_ever count disks; the fractions and overlap are pure numbers.
     for (const auto& r : sw.runs) {
       const auto& c = r.chains;
       t.row(r.path, r.opening, c.windows, c.windows_with_positions, c.top_fraction, c.mean_size, c.largest.value,
@@ -274,9 +326,9 @@ void write_tables(const SweepAnalysis& sw, const AnalysisOptions& options, const
   }
   {
     Csv t(dir / "ensembles.csv",
-          "opening_d,members,v_flow_d_per_time,v_flow_err,inv_v_flow_time_per_d,inv_v_flow_err,flux_per_time,"
-          "flux_err,y_s_d,y_s_err_d,dx_sxy_mg_per_d2,dx_sxy_err,dy_syy_mg_per_d2,dy_syy_err,weight_density_mg_per_d2,"
-          "weight_density_err,clogged_runs");
+          "opening_d,members,v_flow_d_per_time,v_flow_err_d_per_time,inv_v_flow_time_per_d,inv_v_flow_err_time_per_d,"
+          "flux_per_time,flux_err_per_time,y_s_d,y_s_err_d,dx_sxy_mg_per_d2,dx_sxy_err_mg_per_d2,dy_syy_mg_per_d2,"
+          "dy_syy_err_mg_per_d2,weight_density_mg_per_d2,weight_density_err_mg_per_d2,clogged_runs");
     for (const auto& e : sw.ensembles)
       t.row(e.opening, e.members.size(), e.v_flow.value, e.v_flow.error, e.inv_v_flow.value, e.inv_v_flow.error,
             e.flux.value, e.flux.error, e.y_s.value, e.y_s.error, e.dx_sxy.value, e.dx_sxy.error, e.dy_syy.value,
@@ -284,11 +336,13 @@ void write_tables(const SweepAnalysis& sw, const AnalysisOptions& options, const
   }
   {
     Csv t(dir / "ensemble_scales.csv",
-          "opening_d,quantity,tau_01_time,tau_01_err_time,lambda_d,lambda_err_d,lambda_04_d,lambda_04_err_d");
+          "opening_d,quantity,tau_01_time,tau_01_err_time,lambda_d,lambda_err_d,lambda_04_d,lambda_04_err_d,"
+          "lambda_free_d,lambda_free_err_d,beta_free,beta_free_err");
     for (const auto& e : sw.ensembles)
       for (std::size_t q = 0; q < kQuantities.size(); ++q)
         t.row(e.opening, name(kQuantities[q]), e.tau_01[q].value, e.tau_01[q].error, e.lambda_y[q].value,
-              e.lambda_y[q].error, e.lambda_04_y[q].value, e.lambda_04_y[q].error);
+              e.lambda_y[q].error, e.lambda_04_y[q].value, e.lambda_04_y[q].error, e.lambda_free_y[q].value,
+              e.lambda_free_y[q].error, e.beta_free_y[q].value, e.beta_free_y[q].error);
   }
   {
     Csv t(dir / "sweep_fits.csv", "fit,parameter,value,error,converged,points,message");
@@ -301,6 +355,20 @@ void write_tables(const SweepAnalysis& sw, const AnalysisOptions& options, const
     t.row("A0", "A0", sw.A0.value, sw.A0.error, sw.A0.available(), sw.v_flow_linear.points, sw.A0.note);
     for (const auto& q : sw.tau_vs_inv_v) fit_rows(fmt::format("tau_vs_inv_v_flow_{}", name(q.quantity)), q.fit);
     for (const auto& p : sw.power_laws) fit_rows("power_law_" + p.quantity, p.fit);
+    t.row("A0_window", "A0", sw.A0_window.value, sw.A0_window.error, sw.A0_window.available(),
+          sw.window_openings.size(), sw.A0_window.note);
+    t.row("crossover", "A", sw.crossover_A.value, sw.crossover_A.error, sw.crossover_A.available(),
+          sw.ensembles.size(), sw.crossover_A.note);
+  }
+  {
+    Csv t(dir / "power_laws.csv",
+          "quantity,method,a0_mode,a0_d,a0_err_d,window,openings_d,exponent,exponent_err,prefactor,prefactor_err,"
+          "converged,points,message");
+    for (const auto& p : sw.power_law_variants) {
+      const Value e = p.fit.param("exponent"), c = p.fit.param("prefactor");
+      t.row(p.quantity, p.method, p.a0_mode, p.a0.value, p.a0.error, p.window, openings_text(p.openings), e.value,
+            e.error, c.value, c.error, p.fit.converged, p.fit.points, p.fit.message);
+    }
   }
   const fs::path json_path = dir / "summary.json";
   std::ofstream js(json_path);
@@ -343,6 +411,18 @@ std::string text_summary(const SweepAnalysis& sw) {
     for (const auto& p : sw.power_laws)
       s += fmt::format("  {} ~ (A - A0)^p: p = {}{}\n", p.quantity, pm(p.fit.param("exponent")),
                        p.fit.converged ? "" : " (" + p.fit.message + ")");
+    s += fmt::format("  shear/pressure gradient crossover at A = {}{}\n", pm(sw.crossover_A),
+                     sw.crossover_A.note.empty() ? "" : " (" + sw.crossover_A.note + ")");
+    s += fmt::format("  paper window (openings {}): A0 = {}\n", openings_text(sw.window_openings), pm(sw.A0_window));
+    s += "  exponents side by side (power_laws.csv): quantity method | A0 fitted all, fixed all, fitted window, "
+         "fixed window\n";
+    const std::size_t per = sw.power_law_variants.size() / 4;
+    for (std::size_t k = 0; k < per; ++k) {
+      const auto& v = sw.power_law_variants;
+      s += fmt::format("    {} {} | {} | {} | {} | {}\n", v[k].quantity, v[k].method,
+                       pm(v[k].fit.param("exponent")), pm(v[per + k].fit.param("exponent")),
+                       pm(v[2 * per + k].fit.param("exponent")), pm(v[3 * per + k].fit.param("exponent")));
+    }
   }
   for (const auto& w : sw.warnings) s += "warning: " + w + "\n";
   return s;

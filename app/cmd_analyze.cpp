@@ -50,7 +50,10 @@ void run_analyze(AnalyzeArgs& a) {
 void add_analyze_command(CLI::App& app) {
   auto args = std::make_shared<AnalyzeArgs>();
   auto* cmd = app.add_subcommand("analyze", "Fields, correlations, fitted length/time scales and chains of run files");
-  cmd->add_option("runs", args->files, "Run files (H5MD, from `hopper run`)")->required();
+  cmd->add_option("runs", args->files,
+                  "Run files (H5MD, from `hopper run`) or directories of earlier `hopper analyze` tables "
+                  "(their runs are read back as analysed then)")
+      ->required();
   cmd->add_option("-o,--output", args->output, "Output directory for the CSV tables and summary.json")->required();
   cmd->add_flag("--keep-going", args->keep_going, "Analyse the other files when one fails (exit status 1 still)");
   cmd->add_flag("-q,--quiet", args->quiet, "Print only where the tables went");

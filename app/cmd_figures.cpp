@@ -76,9 +76,11 @@ void run_figures(FiguresArgs& a) {
 void add_figures_command(CLI::App& app) {
   auto args = std::make_shared<FiguresArgs>();
   auto* cmd = app.add_subcommand("figures", "PNG, SVG or PDF panels (+ CSV of the plotted data) of the paper's 13 figures");
-  cmd->add_option("runs", args->files, "Run files (H5MD, from `hopper run`); several openings for the sweep figures")
+  cmd->add_option("runs", args->files,
+                  "Run files (H5MD, from `hopper run`) or directories of `hopper analyze` tables; several openings "
+                  "for the sweep figures")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->check(CLI::ExistingPath);
   cmd->add_option("-o,--output", args->output, "Output directory for figNN_*.png|svg|pdf and figNN_*.csv")->required();
   cmd->add_option("--width", args->width, "Width of a line-plot figure [px]; fonts and lines scale with it")
       ->capture_default_str();

@@ -118,6 +118,48 @@ TEST(SpatialCorrelation, StretchedExponentialRecovered) {
   EXPECT_DOUBLE_EQ(s.fixed_beta.beta.value, 0.55);
 }
 
+// An exactly solvable field: one column of three boxes (rows 0, 1, 2 from
+// below) over four frames built from the orthogonal zero-mean series
+// x = (1, -1, 1, -1) and y = (1, 1, -1, -1), Σx² = Σy² = 4, Σxy = 0:
+// Δ0 = x, Δ1 = x/2 + y, Δ2 = 2y. Gram sums: G00 = 4, G11 = 5, G22 = 16,
+// G01 = 2, G12 = 8, G02 = 0.
+TEST(SpatialCorrelation, NormalisationsOnAnExactlySolvableField) {
+  Eigen::MatrixXd f(4, 3);
+  const double x[] = {1, -1, 1, -1}, y[] = {1, 1, -1, -1};
+  for (int t = 0; t < 4; ++t) f.row(t) << x[t], 0.5 * x[t] + y[t], 2 * y[t];
+  const auto gram = block_gram(f, time_blocks(4, 1));
+  const auto all = all_blocks(1);
+  // The paper's Eq. (space): each pair divided by Σ_t Δ² of its starting (lower) box.
+  const auto paper = spatial_correlation(gram, all, 1, 3, Axis::y);
+  ASSERT_EQ(paper.size(), 3u);
+  EXPECT_DOUBLE_EQ(paper[0], 1.0);
+  EXPECT_DOUBLE_EQ(paper[1], 0.5 * (2.0 / 4.0 + 8.0 / 5.0));
+  EXPECT_DOUBLE_EQ(paper[2], 0.0);
+  // Starting from the upper box of each pair instead.
+  const auto down = spatial_correlation(gram, all, 1, 3, Axis::y, SpatialNorm::start_box_downward);
+  EXPECT_DOUBLE_EQ(down[1], 0.5 * (2.0 / 5.0 + 8.0 / 16.0));
+  // The symmetric alternative: geometric mean of both boxes' sums.
+  const auto geo = spatial_correlation(gram, all, 1, 3, Axis::y, SpatialNorm::geometric);
+  EXPECT_DOUBLE_EQ(geo[1], 0.5 * (2.0 / std::sqrt(20.0) + 8.0 / std::sqrt(80.0)));
+  // Along x (one row of three boxes) the paper's start box is the left one.
+  Eigen::MatrixXd row = f;
+  const auto gx = block_gram(row, time_blocks(4, 1));
+  const auto px = spatial_correlation(gx, all, 3, 1, Axis::x);
+  EXPECT_DOUBLE_EQ(px[1], paper[1]);
+  EXPECT_DOUBLE_EQ(spatial_correlation(gx, all, 3, 1, Axis::x, SpatialNorm::start_box_downward)[1], paper[1]);
+}
+
+TEST(SpatialCorrelation, PaperNormalisationIsTheDefaultOfMeasureSpatial) {
+  Eigen::MatrixXd f(4, 2);
+  const double x[] = {1, -1, 1, -1}, y[] = {1, 1, -1, -1};
+  for (int t = 0; t < 4; ++t) f.row(t) << x[t], 3 * x[t] + y[t];  // G00 = 4, G11 = 40, G01 = 12
+  const auto gram = block_gram(f, time_blocks(4, 1));
+  const auto s = measure_spatial(Quantity::vy, Axis::y, gram, 1, 2, 2.0, 0.55, {});
+  EXPECT_DOUBLE_EQ(s.C[1], 3.0);  // > 1: the start box fluctuates less than its partner
+  const auto g = measure_spatial(Quantity::vy, Axis::y, gram, 1, 2, 2.0, 0.55, {}, SpatialNorm::geometric);
+  EXPECT_DOUBLE_EQ(g.C[1], 12.0 / std::sqrt(160.0));
+}
+
 TEST(Region, PaperDefaultsOnPaperGrid) {
   const auto grid = FieldGrid::make(2.0, 20.0, 76.5);
   const Region r = make_region(grid, 35, 70, 2, "test");

@@ -175,6 +175,37 @@ TEST_F(RunAnalysisTest, CliWritesTablesAndSummary) {
   EXPECT_FALSE(j["sweep"]["A0"]["note"].get<std::string>().empty());
 }
 
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// Tables read back as runs and written again give the same tables: the
+// sweep can be re-fitted from committed tables once the run files are gone.
+TEST_F(RunAnalysisTest, TablesReadBackReproduceThemselves) {
+  const fs::path first = dir_ / "first", again = dir_ / "again";
+  ASSERT_EQ(run_cli({(dir_ / "a.h5").string(), "-o", first.string(), "-q", "--region-from-top", "10,40"}), 0);
+  ASSERT_EQ(run_cli({first.string(), "-o", again.string(), "-q"}), 0);
+  for (const auto& entry : fs::directory_iterator(first)) {
+    const auto name = entry.path().filename();
+    if (name == "summary.json") continue;  // options differ (the second command was given none)
+    EXPECT_EQ(slurp(entry.path()), slurp(again / name)) << name;
+  }
+  auto a = nlohmann::json::parse(std::ifstream(first / "summary.json"));
+  auto b = nlohmann::json::parse(std::ifstream(again / "summary.json"));
+  EXPECT_EQ(a["runs"], b["runs"]);
+  EXPECT_EQ(a["sweep"], b["sweep"]);
+  EXPECT_TRUE(a["runs"][0]["region"]["from_top"].get<bool>());
+  // The insertion line of the synthetic run is its box height: depths 10..40 below it.
+  EXPECT_DOUBLE_EQ(a["runs"][0]["region"]["y1"].get<double>(), spec_.height - 10);
+  // Lag times are printed without round-off noise.
+  EXPECT_NE(slurp(first / "autocorrelation.csv").find(",0.15,"), std::string::npos);
+  // A broken table names its file.
+  std::ofstream(again / "spatial_correlation.csv") << "run,opening_d,quantity,axis,separation_d,C,C_err\nx,1,vy\n";
+  const auto msg = error_of([&] { run_cli({again.string(), "-o", (dir_ / "third").string(), "-q"}); });
+  EXPECT_NE(msg.find("spatial_correlation.csv"), std::string::npos) << msg;
+}
+
 TEST_F(RunAnalysisTest, OneBadFileStopsUnlessKeepGoing) {
   const fs::path bad = dir_ / "foreign.h5";
   std::ofstream(bad) << "not an HDF5 file\n";

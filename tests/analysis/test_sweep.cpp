@@ -24,6 +24,8 @@ RunAnalysis fake_run(double A, std::uint64_t seed, double shift) {
   r.v_flow = {v + shift, 0.01, {}};
   r.flux = {10 * v, 0.1, {}};
   const double x = 1 / v;
+  r.momentum.dx_sxy = {-(0.1 + 0.05 * A), 0.01, {}};
+  r.momentum.dy_syy = {-(0.8 - 0.05 * A), 0.01, {}};
   for (Quantity q : kQuantities) {
     Autocorrelation a;
     a.quantity = q;
@@ -37,6 +39,10 @@ RunAnalysis fake_run(double A, std::uint64_t seed, double shift) {
       const double lambda = q == Quantity::syy ? 3.0 * std::pow(A - kA0, -1.4) : 5.0 * std::pow(A - kA0, -1.3);
       s.fixed_beta.converged = true;
       s.fixed_beta.lambda = {lambda, 0.02 * lambda, {}};
+      s.free_beta.converged = true;
+      s.free_beta.lambda = {2 * lambda, 0.04 * lambda, {}};
+      s.free_beta.beta = {0.6, 0.01, {}};
+      s.lambda_04 = {0.5 * lambda, 0.01 * lambda, {}};
       s.y_1e = {2 * lambda, 0.1, {}};
       r.spatial.push_back(s);
     }
@@ -100,6 +106,56 @@ TEST(Sweep, PowerLawExponentsRecovered) {
     EXPECT_NEAR(p.value, expected[i], 1e-8);
     EXPECT_GT(p.error, 0.0);
   }
+}
+
+// Every length method, A0 fitted and fixed, all openings and the paper's
+// window: the exact laws come back in each, side by side.
+TEST(Sweep, PowerLawVariantsSideBySide) {
+  AnalysisOptions o;
+  o.window_v_min = 0.4;  // v_flow = 0.25 (A - 2.2): A = 4, 5, 6 have 0.45, 0.7, 0.95
+  o.window_count = 3;
+  o.fixed_a0 = kA0;
+  const auto sw = analyze_sweep(sweep_runs(), o);
+  EXPECT_EQ(sw.window_openings, (std::vector<double>{4, 5, 6}));
+  ASSERT_TRUE(sw.A0_window.available()) << sw.A0_window.note;
+  EXPECT_NEAR(sw.A0_window.value, kA0, 1e-9);
+  ASSERT_EQ(sw.power_law_variants.size(), 28u);
+  int seen = 0;
+  for (const auto& v : sw.power_law_variants) {
+    const Value p = v.fit.param("exponent");
+    ASSERT_TRUE(p.available()) << v.quantity << " " << v.method << " " << v.a0_mode << " " << v.window << ": "
+                               << v.fit.message;
+    const double expected = v.quantity == "tau_sxy" ? -1.6 : v.quantity == "lambda_syy" ? -1.4 : -1.3;
+    EXPECT_NEAR(p.value, expected, 1e-7) << v.quantity << " " << v.method;
+    EXPECT_EQ(v.openings.size(), v.window == "paper" ? 3u : 5u);
+    if (v.a0_mode == "fixed") {
+      EXPECT_DOUBLE_EQ(v.a0.value, kA0);
+    }
+    if (v.method == "fit_free_beta" && v.quantity == "lambda_vy" && v.window == "all" && v.a0_mode == "fitted") {
+      EXPECT_NEAR(v.fit.param("prefactor").value, 10.0, 1e-6);  // 2 λ
+      ++seen;
+    }
+  }
+  EXPECT_EQ(seen, 1);
+  // β of the two-parameter fit is averaged per opening.
+  EXPECT_NEAR(sw.ensembles[0].beta_free_y[static_cast<int>(Quantity::vy)].value, 0.6, 1e-12);
+  // A fixed A0 below the true one stretches A - A0: a steeper apparent law.
+  o.fixed_a0 = 1.5;
+  const auto off = analyze_sweep(sweep_runs(), o);
+  for (const auto& v : off.power_law_variants) {
+    if (v.a0_mode == "fixed" && v.quantity == "tau_sxy") {
+      EXPECT_LT(v.fit.param("exponent").value, -1.7);
+    }
+  }
+}
+
+TEST(Sweep, GradientCrossoverFound) {
+  // -dx_sxy = 0.1 + 0.05 A and -dy_syy = 0.8 - 0.05 A are equal at A = 7, beyond the openings 3..6.
+  const auto sw = analyze_sweep(sweep_runs());
+  ASSERT_TRUE(sw.crossover_A.available()) << sw.crossover_A.note;
+  EXPECT_NEAR(sw.crossover_A.value, 7.0, 1e-9);
+  EXPECT_GT(sw.crossover_A.error, 0.0);
+  EXPECT_NE(sw.crossover_A.note.find("extrapolated"), std::string::npos);
 }
 
 TEST(Sweep, QuadraticTauFitsExact) {
