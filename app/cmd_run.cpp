@@ -111,10 +111,12 @@ io::RunStatus status_of(const engine::RunStats& st) {
 struct RunOptions {
   std::string scene_path, output;
   std::vector<std::string> sets;
+  std::string author;  // "Name <email>"; empty: HOPPERFLOW_AUTHOR or unknown
   bool quiet = false;
 };
 
 void run_command(const RunOptions& opt) {
+  const io::Author author = opt.author.empty() ? io::Author::from_environment() : io::Author::parse(opt.author);
   SceneDesc scene = scene::parse_scene_file(opt.scene_path, opt.sets);
   // Allowed (an elastic gas needs it), but with dissipation it removes the
   // model's guard against inelastic collapse: say so before a run that may crawl.
@@ -136,7 +138,7 @@ void run_command(const RunOptions& opt) {
       throw Error(fmt::format("{}: {}", opt.scene_path, e.what()));
     }
   }();
-  io::RunWriter writer(out, scene, sim.radius(), sim.species());  // fails here, before simulating, if unwritable
+  io::RunWriter writer(out, scene, sim.radius(), sim.species(), author);  // fails here, before simulating, if unwritable
 
   Diagnostics last;
   ProgressLine progress(opt.quiet);
@@ -181,10 +183,10 @@ void run_command(const RunOptions& opt) {
     fmt::print(stderr, "hopper run: {}; stopped at t = {:.2f} of {:g}, {} frames in {}\n", jam.reason(), stats.sim_time,
                scene.duration, stats.frames, out.string());
 
-  if (opt.quiet) return;
   std::error_code ec;
   auto bytes = std::filesystem::file_size(out, ec);
   double rate = stats.wall_seconds > 0 ? static_cast<double>(stats.events) / stats.wall_seconds : 0;
+  if (opt.quiet) return;
   fmt::print(
       "hopper run: scene '{}' ({} disks, W = {:g}, H = {:g}, {}, seed {}): simulated {:g} time units in "
       "{} frames with {} collisions and {} events in {:.1f} s ({:.2f} M events/s); {} exits, {} reflections, "
@@ -210,6 +212,19 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--set", opt->sets, "Override a scene key: --set hopper.opening=4.5 (value parsed as TOML)")
       ->take_all()
       ->allow_extra_args(false);
+  cmd->add_option("--author", opt->author,
+                  "Who is responsible for the run, \"Name <email>\", stored in /h5md/author (default: "
+                  "$HOPPERFLOW_AUTHOR, else marked unknown)")
+      ->check(CLI::Validator(
+          [](const std::string& text) -> std::string {
+            try {
+              io::Author::parse(text);
+              return "";
+            } catch (const Error& e) {
+              return e.what();
+            }
+          },
+          "\"NAME <EMAIL>\""));
   cmd->add_flag("-q,--quiet", opt->quiet, "No progress line and no summary");
   cmd->callback([opt] { run_command(*opt); });
 }

@@ -19,5 +19,6 @@ void add_analyze_command(CLI::App& app);    // app/cmd_analyze.cpp
 void add_render_command(CLI::App& app);     // app/cmd_render.cpp
 void add_figures_command(CLI::App& app);    // app/cmd_figures.cpp
 void add_reproduce_command(CLI::App& app);  // app/cmd_reproduce.cpp
+void add_export_command(CLI::App& app);     // app/cmd_export.cpp
 
 }  // namespace hopperflow::app

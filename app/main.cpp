@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   add_render_command(app);
   add_figures_command(app);
   add_reproduce_command(app);
+  add_export_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -34,6 +34,7 @@ class RunReaderImpl {
   RunStatus status_;
   FieldGrid grid_;
   std::int64_t frames_ = 0, n_ = 0;
+  int version_ = layout::kFormatVersion;
   std::vector<double> frame_times_, radius_;
   std::vector<int> species_;
   std::vector<std::int64_t> traj_frames_, pair_steps_, pair_offsets_;
@@ -45,9 +46,15 @@ class RunReaderImpl {
     return it->second.get();
   }
 
+  // Paths that differ between the format versions this reader accepts.
+  std::string pairs_group() const { return version_ >= 3 ? layout::kPairs : layout::kPairsV2; }
+  std::string field_element(std::string_view name) const {
+    return version_ >= 3 ? fmt::format("{}{}", layout::kFieldPrefix, name) : fmt::format("{}/{}", layout::kFieldsV2, name);
+  }
+
   std::string field_path(std::string_view name) const {
     for (auto f : kFieldNames)
-      if (f == name) return fmt::format("{}/{}/value", layout::kFields, name);
+      if (f == name) return field_element(name) + "/value";
     throw Error(fmt::format("{}: '{}' is not a field (fields: count, vx, vy, phi, sxx, sxy, syx, syy, ncoll)", ctx_, name));
   }
 
@@ -122,9 +129,13 @@ class RunReaderImpl {
       throw Error(fmt::format("{}: not a hopperflow run file ({} has no format = \"{}\")", ctx_, layout::kStatus,
                               layout::kFormat));
     auto fv = h5::read_attr_int(st.get(), "format_version", sctx);
-    if (fv != layout::kFormatVersion)
-      throw Error(fmt::format("{}: run file format version {} is not supported (this hopperflow reads {})", ctx_, fv,
-                              layout::kFormatVersion));
+    if (fv < layout::kOldestReadableVersion || fv > layout::kFormatVersion)
+      throw Error(fmt::format("{}: run file layout version {} is not supported (this hopperflow reads layout versions "
+                              "{} to {}; {})",
+                              ctx_, fv, layout::kOldestReadableVersion, layout::kFormatVersion,
+                              fv > layout::kFormatVersion ? "written by a newer hopperflow"
+                                                          : "version 1 stored pairs as value [rows][3]; re-run it"));
+    version_ = static_cast<int>(fv);
     status_.complete = h5::read_attr_int(st.get(), "complete", sctx) != 0;
     status_.frames = h5::read_attr_int(st.get(), "frames", sctx);
     status_.sim_time = h5::read_attr_double(st.get(), "sim_time", sctx);
@@ -176,11 +187,12 @@ class RunReaderImpl {
     radius_ = read_all<double>(layout::kRadius, H5T_NATIVE_DOUBLE, n);
     species_ = read_all<int>(layout::kSpecies, H5T_NATIVE_INT, n);
 
-    if (h5::exists(file_.get(), layout::kFields)) {
-      Handle g(H5Gopen2(file_.get(), layout::kFields, H5P_DEFAULT));
+    const std::string grid_group = version_ >= 3 ? field_element("count") : std::string(layout::kFieldsV2);
+    if (h5::exists(file_.get(), grid_group)) {
+      Handle g(H5Gopen2(file_.get(), grid_group.c_str(), H5P_DEFAULT));
       auto fnx = h5::read_attr_int(g.get(), "nx", ctx_), fny = h5::read_attr_int(g.get(), "ny", ctx_);
       if (fnx != grid_.nx || fny != grid_.ny)
-        throw Error(fmt::format("{}: {} is {}x{} but the scene gives a {}x{} grid", ctx_, layout::kFields, fnx, fny,
+        throw Error(fmt::format("{}: {} is {}x{} but the scene gives a {}x{} grid", ctx_, grid_group, fnx, fny,
                                 grid_.nx, grid_.ny));
     }
 
@@ -196,7 +208,7 @@ class RunReaderImpl {
       per_frame.emplace_back(p, open_dataset(p, {}));
     }
     std::string stress = fmt::format("{}/value", layout::kSystemStress);
-    per_frame.emplace_back(stress, open_dataset(stress, {4}));
+    per_frame.emplace_back(stress, open_dataset(stress, version_ >= 3 ? std::vector<hsize_t>{2, 2} : std::vector<hsize_t>{4}));
     for (auto name : kFieldNames) {
       std::string p = field_path(name);
       per_frame.emplace_back(p, open_dataset(p, {ny, nx}));
@@ -221,12 +233,13 @@ class RunReaderImpl {
     traj_frames_ = read_all<std::int64_t>(tstep, H5T_NATIVE_INT64, nt);
     while (!traj_frames_.empty() && traj_frames_.back() >= frames_) traj_frames_.pop_back();
 
-    std::string pstep = fmt::format("{}/step", layout::kPairs), poff = fmt::format("{}/offset", layout::kPairs);
+    const std::string pairs = pairs_group();
+    std::string pstep = fmt::format("{}/step", pairs), poff = fmt::format("{}/offset", pairs);
     hsize_t np = open_dataset(pstep, {});
     hsize_t noff = open_dataset(poff, {});
-    hsize_t rows = open_dataset(fmt::format("{}/i", layout::kPairs), {});
-    rows = std::min(rows, open_dataset(fmt::format("{}/j", layout::kPairs), {}));
-    rows = std::min(rows, open_dataset(fmt::format("{}/count", layout::kPairs), {}));
+    hsize_t rows = open_dataset(fmt::format("{}/i", pairs), {});
+    rows = std::min(rows, open_dataset(fmt::format("{}/j", pairs), {}));
+    rows = std::min(rows, open_dataset(fmt::format("{}/count", pairs), {}));
     if (noff == 0) throw Error(fmt::format("{}: {} is empty (it must start with 0)", ctx_, poff));
     np = std::min(np, noff - 1);
     pair_steps_ = read_all<std::int64_t>(pstep, H5T_NATIVE_INT64, np);
@@ -244,7 +257,7 @@ class RunReaderImpl {
         throw Error(fmt::format("{}: truncated: {} has {} frames, status implies {}", ctx_, layout::kPosition, have_t, want_t));
       auto have_p = static_cast<std::int64_t>(pair_steps_.size()), want_p = expect(scene_.pairs_every);
       if (have_p < want_p)
-        throw Error(fmt::format("{}: truncated: {} has {} frames, status implies {}", ctx_, layout::kPairs, have_p, want_p));
+        throw Error(fmt::format("{}: truncated: {} has {} frames, status implies {}", ctx_, pairs, have_p, want_p));
     }
   }
 };
@@ -264,6 +277,8 @@ double RunReader::tau() const { return impl_->scene_.tau; }
 const std::vector<double>& RunReader::radius() const { return impl_->radius_; }
 const std::vector<int>& RunReader::species() const { return impl_->species_; }
 const std::vector<std::int64_t>& RunReader::trajectory_frames() const { return impl_->traj_frames_; }
+int RunReader::format_version() const { return impl_->version_; }
+std::string RunReader::field_dataset(std::string_view name) const { return impl_->field_path(name); }
 
 std::vector<float> RunReader::read_field(std::string_view name, std::int64_t first, std::int64_t count) const {
   std::string p = impl_->field_path(name);
@@ -302,7 +317,7 @@ std::vector<PairCount> RunReader::read_pairs(std::int64_t frame) const {
   const char* names[3] = {"i", "j", "count"};
   for (int c = 0; c < 3; ++c) {
     col[c].resize(n);
-    h5::read_rows(impl_->dataset(fmt::format("{}/{}", layout::kPairs, names[c])), H5T_NATIVE_UINT32, a, b - a,
+    h5::read_rows(impl_->dataset(fmt::format("{}/{}", impl_->pairs_group(), names[c])), H5T_NATIVE_UINT32, a, b - a,
                   col[c].data(), impl_->ctx_);
   }
   std::vector<PairCount> out(n);

@@ -33,6 +33,9 @@ class RunReader {
   const SceneDesc& scene() const;      // re-parsed from the stored TOML text
   const RunStatus& status() const;     // complete flag, frames, events, ...
   const FieldGrid& grid() const;
+  int format_version() const;          // layout version (io/RUNFILE.md); older ones are read too
+  // HDF5 path of box field `name`'s value dataset [frames][ny][nx] in this file.
+  std::string field_dataset(std::string_view name) const;
   std::int64_t frame_count() const;    // frames stored (complete windows)
   std::int64_t particle_count() const;
   const std::vector<double>& frame_times() const;  // window start of each frame

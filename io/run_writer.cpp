@@ -100,9 +100,9 @@ struct Element {
 class RunWriterImpl {
  public:
   RunWriterImpl(const fs::path& path, const SceneDesc& scene, const std::vector<double>& radius,
-                const std::vector<int>& species)
+                const std::vector<int>& species, const Author& author)
       : path_(path), part_(path.string() + ".part"), scene_(scene), ctx_(part_.string()),
-        n_(radius.size()), grid_(FieldGrid::make(scene.field_box, scene.width, scene.height)) {
+        n_(radius.size()), grid_(FieldGrid::make(scene.field_box, scene.width, scene.height)), author_(author) {
     h5::silence_errors();
     if (species.size() != radius.size())
       throw Error(fmt::format("{}: {} radii but {} species", ctx_, radius.size(), species.size()));
@@ -163,6 +163,7 @@ class RunWriterImpl {
       fields_[k].value.append(scratch_.data(), 1);
     }
 
+    if (periodic() && f.position.size() == n_) track_images(f);
     if (f.index % scene_.trajectory_every == 0) append_trajectory(f);
     if (scene_.pairs_every > 0 && f.index % scene_.pairs_every == 0) append_pairs(f);
 
@@ -204,11 +205,15 @@ class RunWriterImpl {
       Handle h5md = h5::create_group(f, "h5md", ctx_);
       h5::write_attr(h5md.get(), "version", std::vector<int>{1, 1}, ctx_);
       Handle author = h5::create_group(h5md.get(), "author", ctx_);
-      const char* user = std::getenv("USER");
-      h5::write_attr(author.get(), "name", std::string_view(user ? user : "unknown"), ctx_);
+      h5::write_attr(author.get(), "name", std::string_view(author_.name), ctx_);
+      if (!author_.email.empty()) h5::write_attr(author.get(), "email", std::string_view(author_.email), ctx_);
       Handle creator = h5::create_group(h5md.get(), "creator", ctx_);
       h5::write_attr(creator.get(), "name", std::string_view("hopperflow"), ctx_);
       h5::write_attr(creator.get(), "version", std::string_view("0.1.0"), ctx_);
+      Handle modules = h5::create_group(h5md.get(), "modules", ctx_);
+      Handle units = h5::create_group(modules.get(), "units", ctx_);
+      h5::write_attr(units.get(), "version", std::vector<int>{1, 0}, ctx_);
+      h5::write_attr(units.get(), "system", std::string_view(layout::kUnitSystem), ctx_);
     }
     Handle particles_root = h5::create_group(f, "particles", ctx_);
     Handle particles = h5::create_group(particles_root.get(), "hopper", ctx_);
@@ -221,8 +226,10 @@ class RunWriterImpl {
                      ctx_);
       double edges[2] = {scene_.width, scene_.height};
       h5::write_dataset(box.get(), "edges", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {2}, edges, ctx_);
+      set_unit(box.get(), "edges", layout::kUnitLength);
     }
     h5::write_dataset(particles.get(), "radius", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {n_}, radius.data(), ctx_);
+    set_unit(particles.get(), "radius", layout::kUnitLength);
     h5::write_dataset(particles.get(), "species", H5T_NATIVE_INT, H5T_STD_I32LE, {n_}, species.data(), ctx_);
 
     Handle params = h5::create_group(f, "parameters", ctx_);
@@ -242,11 +249,18 @@ class RunWriterImpl {
     h5::create_group(params.get(), "status", ctx_);
   }
 
+  // The H5MD units module's `unit` attribute on dataset `name` of `parent`.
+  void set_unit(hid_t parent, const char* name, const char* unit) {
+    Handle d(h5::check(H5Dopen2(parent, name, H5P_DEFAULT), ctx_, fmt::format("cannot open dataset {}", name)));
+    h5::write_attr(d.get(), "unit", std::string_view(unit), ctx_);
+  }
+
   Element make_element(const char* group_path, hid_t mem, hid_t file_type, std::vector<hsize_t> row_dims,
-                       const char* steps_from) {
+                       const char* steps_from, const char* unit = nullptr) {
     Element e;
     e.group = h5::create_group(file_.get(), group_path, ctx_);
     e.value = AppendColumn(e.group.get(), "value", mem, file_type, std::move(row_dims), ctx_);
+    if (unit) h5::write_attr(e.value.id(), "unit", std::string_view(unit), ctx_);
     if (steps_from) {
       std::string from(steps_from);
       h5::check_status(H5Lcreate_hard(file_.get(), (from + "/step").c_str(), e.group.get(), "step", H5P_DEFAULT, H5P_DEFAULT),
@@ -263,30 +277,43 @@ class RunWriterImpl {
     collisions_ = make_element(layout::kCollisions, H5T_NATIVE_UINT32, H5T_STD_U32LE, {n}, nullptr);
     frame_step_ = AppendColumn(collisions_.group.get(), "step", H5T_NATIVE_INT64, H5T_STD_I64LE, {}, ctx_);
     frame_time_ = AppendColumn(collisions_.group.get(), "time", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {}, ctx_);
+    h5::write_attr(frame_time_.id(), "unit", std::string_view(layout::kUnitTime), ctx_);
 
-    position_ = make_element(layout::kPosition, H5T_NATIVE_FLOAT, H5T_IEEE_F32LE, {n, 2}, nullptr);
+    position_ = make_element(layout::kPosition, H5T_NATIVE_FLOAT, H5T_IEEE_F32LE, {n, 2}, nullptr, layout::kUnitLength);
     traj_step_ = AppendColumn(position_.group.get(), "step", H5T_NATIVE_INT64, H5T_STD_I64LE, {}, ctx_);
     traj_time_ = AppendColumn(position_.group.get(), "time", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {}, ctx_);
-    velocity_ = make_element(layout::kVelocity, H5T_NATIVE_FLOAT, H5T_IEEE_F32LE, {n, 2}, layout::kPosition);
+    h5::write_attr(traj_time_.id(), "unit", std::string_view(layout::kUnitTime), ctx_);
+    velocity_ = make_element(layout::kVelocity, H5T_NATIVE_FLOAT, H5T_IEEE_F32LE, {n, 2}, layout::kPosition,
+                             layout::kUnitVelocity);
+    if (periodic()) {
+      image_ = make_element(layout::kImage, H5T_NATIVE_INT32, H5T_STD_I32LE, {n, 2}, layout::kPosition);
+      image_count_.assign(2 * n_, 0);
+    }
 
     Handle obs = h5::create_group(file_.get(), layout::kObservables, ctx_);
     for (auto name : layout::kSeriesNames) {
       std::string p = fmt::format("{}/{}", layout::kObservables, name);
-      series_.push_back(make_element(p.c_str(), H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {}, layout::kCollisions));
+      const bool energy = name == "kinetic_energy" || name == "potential_energy";
+      series_.push_back(make_element(p.c_str(), H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {}, layout::kCollisions,
+                                     energy ? layout::kUnitEnergy : nullptr));
     }
-    stress_ = make_element(layout::kSystemStress, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {4}, layout::kCollisions);
+    stress_ = make_element(layout::kSystemStress, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {2, 2}, layout::kCollisions,
+                           layout::kUnitStress);
 
-    Handle fields = h5::create_group(file_.get(), layout::kFields, ctx_);
-    h5::write_attr(fields.get(), "box", grid_.box, ctx_);
-    h5::write_attr(fields.get(), "nx", std::int64_t{grid_.nx}, ctx_);
-    h5::write_attr(fields.get(), "ny", std::int64_t{grid_.ny}, ctx_);
-    h5::write_attr(fields.get(), "width", grid_.width, ctx_);
-    h5::write_attr(fields.get(), "height", grid_.height, ctx_);
     for (auto name : kFieldNames) {
-      std::string p = fmt::format("{}/{}", layout::kFields, name);
-      fields_.push_back(make_element(p.c_str(), H5T_NATIVE_FLOAT, H5T_IEEE_F32LE, {ny, nx}, layout::kCollisions));
+      std::string p = fmt::format("{}{}", layout::kFieldPrefix, name);
+      fields_.push_back(make_element(p.c_str(), H5T_NATIVE_FLOAT, H5T_IEEE_F32LE, {ny, nx}, layout::kCollisions,
+                                     field_unit(name)));
+      // The grid, on every field so a reader of one observable needs nothing else.
+      hid_t g = fields_.back().group.get();
+      h5::write_attr(g, "box", grid_.box, ctx_);
+      h5::write_attr(g, "nx", std::int64_t{grid_.nx}, ctx_);
+      h5::write_attr(g, "ny", std::int64_t{grid_.ny}, ctx_);
+      h5::write_attr(g, "width", grid_.width, ctx_);
+      h5::write_attr(g, "height", grid_.height, ctx_);
     }
 
+    Handle project = h5::create_group(file_.get(), layout::kProject, ctx_);
     pairs_group_ = h5::create_group(file_.get(), layout::kPairs, ctx_);
     pair_step_ = AppendColumn(pairs_group_.get(), "step", H5T_NATIVE_INT64, H5T_STD_I64LE, {}, ctx_);
     pair_offset_ = AppendColumn(pairs_group_.get(), "offset", H5T_NATIVE_INT64, H5T_STD_I64LE, {}, ctx_);
@@ -295,6 +322,31 @@ class RunWriterImpl {
     pair_j_ = AppendColumn(pairs_group_.get(), "j", H5T_NATIVE_UINT32, H5T_STD_U32LE, {}, ctx_);
     pair_count_ = AppendColumn(pairs_group_.get(), "count", H5T_NATIVE_UINT32, H5T_STD_U32LE, {}, ctx_);
     pair_offset_.append_value<std::int64_t>(0);
+  }
+
+  bool periodic() const { return scene_.periodic_x || scene_.periodic_y; }
+
+  static const char* field_unit(std::string_view name) {
+    if (name == "vx" || name == "vy") return layout::kUnitVelocity;
+    if (name.size() == 3 && name[0] == 's') return layout::kUnitStress;
+    return nullptr;  // count, phi, ncoll: pure numbers
+  }
+
+  // Periodic images: a disk whose wrapped position jumps by more than half the
+  // box between two frames crossed that edge (a disk moves far less than L/2
+  // in one window of a dense flow).
+  void track_images(const Frame& f) {
+    const double len[2] = {scene_.width, scene_.height};
+    const bool wraps[2] = {scene_.periodic_x, scene_.periodic_y};
+    if (!last_position_.empty())
+      for (std::size_t i = 0; i < n_; ++i)
+        for (int k = 0; k < 2; ++k) {
+          if (!wraps[k]) continue;
+          const double jump = (k ? f.position[i].y - last_position_[i].y : f.position[i].x - last_position_[i].x);
+          if (jump < -len[k] / 2) ++image_count_[2 * i + k];
+          else if (jump > len[k] / 2) --image_count_[2 * i + k];
+        }
+    last_position_ = f.position;
   }
 
   void append_trajectory(const Frame& f) {
@@ -309,6 +361,7 @@ class RunWriterImpl {
       }
       dst->value.append(scratch_.data(), 1);
     }
+    if (periodic()) image_.value.append(image_count_.data(), 1);
     traj_step_.append_value<std::int64_t>(f.index);
     traj_time_.append_value<double>(f.time);
   }
@@ -325,6 +378,7 @@ class RunWriterImpl {
   }
 
   void flush_columns() {
+    if (periodic()) image_.value.flush();
     for (AppendColumn* c : {&frame_step_, &frame_time_, &collisions_.value, &position_.value, &velocity_.value,
                             &traj_step_, &traj_time_, &stress_.value, &pair_step_, &pair_offset_, &pair_i_, &pair_j_, &pair_count_})
       c->flush();
@@ -367,7 +421,7 @@ class RunWriterImpl {
     if (status.collisions == 0) status.collisions = last_.collisions;
     write_status(complete, status);
     // Close every object before the file so the file really closes.
-    collisions_ = {}, position_ = {}, velocity_ = {}, stress_ = {};
+    collisions_ = {}, position_ = {}, velocity_ = {}, image_ = {}, stress_ = {};
     frame_step_ = {}, frame_time_ = {}, traj_step_ = {}, traj_time_ = {};
     pair_step_ = {}, pair_offset_ = {}, pair_i_ = {}, pair_j_ = {}, pair_count_ = {};
     series_.clear(), fields_.clear();
@@ -387,7 +441,10 @@ class RunWriterImpl {
   std::size_t n_;
   FieldGrid grid_;
   Handle file_;
-  Element collisions_, position_, velocity_, stress_;
+  Author author_;
+  Element collisions_, position_, velocity_, image_, stress_;
+  std::vector<std::int32_t> image_count_;  // [disk][axis] periodic images crossed since t = 0
+  std::vector<Vec2> last_position_;
   std::vector<Element> series_, fields_;
   AppendColumn frame_step_, frame_time_, traj_step_, traj_time_;
   Handle pairs_group_;
@@ -398,8 +455,36 @@ class RunWriterImpl {
 };
 
 RunWriter::RunWriter(const fs::path& path, const SceneDesc& scene, const std::vector<double>& radius,
-                     const std::vector<int>& species)
-    : impl_(std::make_unique<RunWriterImpl>(path, scene, radius, species)) {}
+                     const std::vector<int>& species, const Author& author)
+    : impl_(std::make_unique<RunWriterImpl>(path, scene, radius, species, author)) {}
+
+Author Author::parse(std::string_view text) {
+  auto trim = [](std::string_view v) {
+    while (!v.empty() && (v.front() == ' ' || v.front() == '\t')) v.remove_prefix(1);
+    while (!v.empty() && (v.back() == ' ' || v.back() == '\t')) v.remove_suffix(1);
+    return std::string(v);
+  };
+  Author a;
+  const auto lt = text.find('<'), gt = text.rfind('>');
+  if (lt != std::string_view::npos && gt != std::string_view::npos && gt > lt) {
+    a.name = trim(text.substr(0, lt));
+    a.email = trim(text.substr(lt + 1, gt - lt - 1));
+  } else {
+    a.name = trim(text);
+  }
+  if (a.name.empty()) throw Error(fmt::format("author '{}': no name (use \"Name\" or \"Name <email>\")", text));
+  if (!a.email.empty() && a.email.find('@') == std::string::npos)
+    throw Error(fmt::format("author '{}': '{}' is not an email address", text, a.email));
+  return a;
+}
+
+Author Author::from_environment() {
+  if (const char* env = std::getenv("HOPPERFLOW_AUTHOR"); env && *env) return parse(env);
+  const char* user = std::getenv("USER");
+  Author a;
+  a.name = fmt::format("unknown (login {}; set --author or HOPPERFLOW_AUTHOR)", user && *user ? user : "unknown");
+  return a;
+}
 RunWriter::~RunWriter() = default;
 void RunWriter::append(const Frame& frame) { impl_->append(frame); }
 void RunWriter::finish(const RunStatus& status) { impl_->finish(status); }

@@ -36,13 +36,24 @@ struct RunStatus {
   bool clogged() const { return std::string_view(stop_reason).substr(0, kClogged.size()) == kClogged; }
 };
 
+// The person responsible for a run (/h5md/author).
+struct Author {
+  std::string name, email;
+  // "Name" or "Name <email@domain>"; throws Error on an empty name or a bad address.
+  static Author parse(std::string_view text);
+  // HOPPERFLOW_AUTHOR ("Name <email>") if set, else a name that says it is
+  // unknown and gives the login name.
+  static Author from_environment();
+};
+
 class RunWriterImpl;
 
 class RunWriter {
  public:
   // Throws hopperflow::Error naming the path if it cannot be created.
   RunWriter(const std::filesystem::path& path, const SceneDesc& scene,
-            const std::vector<double>& radius, const std::vector<int>& species);
+            const std::vector<double>& radius, const std::vector<int>& species,
+            const Author& author = Author::from_environment());
   ~RunWriter();  // without finish(): behaves like close_incomplete()
 
   void append(const Frame& frame);           // frames must come in order

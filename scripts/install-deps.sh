@@ -6,7 +6,10 @@ PKGS=(g++ cmake ninja-build pkg-config
       libhdf5-dev libpng-dev libfreetype-dev fonts-dejavu-core libcairo2-dev poppler-utils python3
       libosmesa6-dev libegl-dev libgl-dev mesa-utils
       libavcodec-dev libavformat-dev libswscale-dev libavutil-dev
-      libgtest-dev libgmock-dev libbenchmark-dev)
+      libgtest-dev libgmock-dev libbenchmark-dev
+      # clients that read our files in tests: h5py, GSD, ASE, the XDMF library
+      python3-numpy python3-h5py python3-gsd python3-ase libxdmf-dev libxml2-dev libboost-dev
+      help2man)
 missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
