@@ -4,3 +4,15 @@ add_executable(hopper
   cmd_render.cpp cmd_figures.cpp cmd_reproduce.cpp cmd_export.cpp)
 target_link_libraries(hopper PRIVATE hopperflow::core hopperflow::engine hopperflow::scene
   hopperflow::io hopperflow::analysis hopperflow::render CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json Threads::Threads)
+
+# hopper.1 from `hopper --help` when help2man is installed (optional: a failure only warns).
+find_program(HELP2MAN_EXECUTABLE help2man)
+if(HELP2MAN_EXECUTABLE)
+  set(man_page ${CMAKE_BINARY_DIR}/hopper.1)
+  add_custom_command(OUTPUT ${man_page}
+    COMMAND sh -c "'${HELP2MAN_EXECUTABLE}' --no-info --no-discard-stderr --section=1 --name='simulate, analyse and render dense granular hopper flow' --output='${man_page}' '$<TARGET_FILE:hopper>' || { echo 'help2man failed: no man page' >&2; : > '${man_page}'; }"
+    DEPENDS hopper
+    COMMENT "Generating the hopper(1) manual page"
+    VERBATIM)
+  add_custom_target(man ALL DEPENDS ${man_page})
+endif()

@@ -2,6 +2,10 @@
 // written as tidy CSV tables and summary.json (docs/analysis.md).
 #include <fmt/core.h>
 
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
 #include <cstdio>
 #include <memory>
 
@@ -18,7 +22,7 @@ struct AnalyzeArgs {
   std::vector<std::string> files;
   std::string output;
   bool keep_going = false;
-  bool quiet = false;
+  bool quiet = false, json = false;
   AnalysisCli analysis;
 };
 
@@ -27,7 +31,7 @@ void run_analyze(AnalyzeArgs& a) {
   analysis::BatchResult batch;
   try {
     batch = analysis::analyze_files(a.files, o, a.keep_going, [&](const std::string& line) {
-      if (!a.quiet) fmt::print("{}\n", line);
+      if (!a.quiet) fmt::print(stderr, "{}\n", line);  // progress
     });
   } catch (const Error& e) {
     if (a.keep_going || a.files.size() < 2) throw;
@@ -36,10 +40,23 @@ void run_analyze(AnalyzeArgs& a) {
   const auto& sweep = batch.sweep;
   const auto& failed = batch.failed;
   analysis::write_tables(sweep, o, a.output, failed);
-  if (!a.quiet) fmt::print("{}", analysis::text_summary(sweep));
-  fmt::print("tables and summary.json written to {}\n", a.output);
+  if (a.json) {
+    // The summary as written, plus where it went and which files failed.
+    const auto summary_path = std::filesystem::path(a.output) / "summary.json";
+    std::ifstream in(summary_path);
+    nlohmann::json j;
+    j["output"] = a.output;
+    j["files"] = a.files;
+    j["failed"] = nlohmann::json::object();
+    for (const auto& [file, why] : failed) j["failed"][file] = why;
+    j["summary"] = nlohmann::json::parse(in, nullptr, false);
+    fmt::print("{}\n", j.dump(2));
+  } else {
+    if (!a.quiet) fmt::print("{}", analysis::text_summary(sweep));
+    fmt::print("tables and summary.json written to {}\n", a.output);
+  }
   if (!failed.empty()) {
-    fmt::print(stderr, "hopper analyze: {} of {} files failed:\n", failed.size(), a.files.size());
+    fmt::print(stderr, "hopper analyze: error: {} of {} files failed:\n", failed.size(), a.files.size());
     for (const auto& [file, why] : failed) fmt::print(stderr, "  {}\n", why);
     throw ExitCode{1};
   }
@@ -57,6 +74,7 @@ void add_analyze_command(CLI::App& app) {
   cmd->add_option("-o,--output", args->output, "Output directory for the CSV tables and summary.json")->required();
   cmd->add_flag("--keep-going", args->keep_going, "Analyse the other files when one fails (exit status 1 still)");
   cmd->add_flag("-q,--quiet", args->quiet, "Print only where the tables went");
+  cmd->add_flag("--json", args->json, "Print summary.json (with the output directory and failed files) on stdout");
   args->analysis.add_to(cmd);
   auto& o = args->analysis.options;
   cmd->add_option("--top-fraction", o.top_fraction, "Fraction of disks kept as frequent colliders")

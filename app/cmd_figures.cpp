@@ -2,6 +2,8 @@
 // each with a CSV of the plotted numbers (docs/movies-and-figures.md, Figures).
 #include <fmt/core.h>
 
+#include <nlohmann/json.hpp>
+
 #include <chrono>
 #include <filesystem>
 #include <memory>
@@ -22,7 +24,7 @@ struct FiguresArgs {
   int width = 1200;
   double scale = 1.0;
   std::string format = "png";
-  bool quiet = false;
+  bool quiet = false, json = false;
   AnalysisCli analysis;
 };
 
@@ -43,7 +45,7 @@ void run_figures(FiguresArgs& a) {
     throw Error(fmt::format("{}: cannot create output directory ({})", a.output, ec ? ec.message() : "not a directory"));
 
   const auto sweep = analysis::analyze_files(a.files, o, false, [&](const std::string& line) {
-                       if (!a.quiet) fmt::print("{}\n", line);
+                       if (!a.quiet) fmt::print(stderr, "{}\n", line);  // progress
                      }).sweep;
   auto plans = render::figures::plan_figures(sweep);
 
@@ -59,6 +61,20 @@ void run_figures(FiguresArgs& a) {
   const auto start = std::chrono::steady_clock::now();
   auto written = render::figures::write_figures(plans, dir, ro, format);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (a.json) {
+    nlohmann::json j;
+    j["output"] = a.output;
+    j["seconds"] = secs;
+    j["figures"] = nlohmann::json::array();
+    for (const auto& w : written)
+      j["figures"].push_back({{"number", w.number}, {"file", w.image.string()}, {"csv", w.csv.string()},
+                              {"width", w.width}, {"height", w.height}});
+    j["skipped"] = nlohmann::json::array();
+    for (const auto& p : plans)
+      if (!p.figure) j["skipped"].push_back({{"number", p.number}, {"name", p.name}, {"reason", p.skipped}});
+    fmt::print("{}\n", j.dump(2));
+    return;
+  }
   for (const auto& w : written)
     if (!a.quiet) fmt::print("  fig {:2d}  {}  ({}x{}) + .csv\n", w.number, w.image.string(), w.width, w.height);
   int skipped = 0;
@@ -79,8 +95,7 @@ void add_figures_command(CLI::App& app) {
   cmd->add_option("runs", args->files,
                   "Run files (H5MD, from `hopper run`) or directories of `hopper analyze` tables; several openings "
                   "for the sweep figures")
-      ->required()
-      ->check(CLI::ExistingPath);
+      ->required();
   cmd->add_option("-o,--output", args->output, "Output directory for figNN_*.png|svg|pdf and figNN_*.csv")->required();
   cmd->add_option("--width", args->width, "Width of a line-plot figure [px]; fonts and lines scale with it")
       ->capture_default_str();
@@ -90,6 +105,7 @@ void add_figures_command(CLI::App& app) {
       ->check(CLI::IsMember({"png", "svg", "pdf"}, CLI::ignore_case))
       ->capture_default_str();
   cmd->add_flag("-q,--quiet", args->quiet, "Print only skipped figures and where the figures went");
+  cmd->add_flag("--json", args->json, "Print the written and skipped figures as JSON on stdout");
   args->analysis.add_to(cmd);
   cmd->callback([args] { run_figures(*args); });
 }

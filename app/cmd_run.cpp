@@ -2,6 +2,8 @@
 // scene and write its run file. SIGINT/SIGTERM stop at the last complete
 // window and leave OUT.h5.part, readable and marked incomplete (exit 130).
 #include <fmt/core.h>
+
+#include <nlohmann/json.hpp>
 #include <unistd.h>
 
 #include <chrono>
@@ -112,7 +114,7 @@ struct RunOptions {
   std::string scene_path, output;
   std::vector<std::string> sets;
   std::string author;  // "Name <email>"; empty: HOPPERFLOW_AUTHOR or unknown
-  bool quiet = false;
+  bool quiet = false, json = false;
 };
 
 void run_command(const RunOptions& opt) {
@@ -186,6 +188,29 @@ void run_command(const RunOptions& opt) {
   std::error_code ec;
   auto bytes = std::filesystem::file_size(out, ec);
   double rate = stats.wall_seconds > 0 ? static_cast<double>(stats.events) / stats.wall_seconds : 0;
+  if (opt.json) {
+    nlohmann::json j;
+    j["output"] = out.string();
+    j["scene"] = scene.name;
+    j["scene_file"] = opt.scene_path;
+    j["particles"] = scene.n;
+    j["seed"] = scene.seed;
+    j["complete"] = true;
+    j["stop_reason"] = status.stop_reason;
+    j["clogged"] = clogged;
+    j["sim_time"] = stats.sim_time;
+    j["frames"] = stats.frames;
+    j["collisions"] = stats.collisions;
+    j["events"] = stats.events;
+    j["wall_seconds"] = stats.wall_seconds;
+    j["events_per_second"] = rate;
+    j["exits"] = last.exits;
+    j["reflections"] = last.reflections;
+    j["reinsertions"] = last.reinsertions;
+    j["file_bytes"] = ec ? 0 : bytes;
+    fmt::print("{}\n", j.dump(2));
+    return;
+  }
   if (opt.quiet) return;
   fmt::print(
       "hopper run: scene '{}' ({} disks, W = {:g}, H = {:g}, {}, seed {}): simulated {:g} time units in "
@@ -226,6 +251,7 @@ void add_run_command(CLI::App& app) {
           },
           "\"NAME <EMAIL>\""));
   cmd->add_flag("-q,--quiet", opt->quiet, "No progress line and no summary");
+  cmd->add_flag("--json", opt->json, "Print the summary as JSON on stdout (progress stays on stderr)");
   cmd->callback([opt] { run_command(*opt); });
 }
 

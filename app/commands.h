@@ -6,6 +6,15 @@
 
 namespace hopperflow::app {
 
+// Exit statuses of `hopper` (docs/CLI.md).
+struct ExitStatus {
+  static constexpr int kOk = 0;
+  static constexpr int kError = 1;         // runtime error: bad input file, scene, I/O
+  static constexpr int kUsage = 2;         // bad command line
+  static constexpr int kInternal = 70;     // a bug (EX_SOFTWARE)
+  static constexpr int kInterrupted = 130; // SIGINT/SIGTERM: partial results kept
+};
+
 // Thrown by a command that must end with a specific exit status (e.g. 130
 // after SIGINT) once it has already printed what happened.
 struct ExitCode {

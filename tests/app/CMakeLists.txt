@@ -4,3 +4,11 @@ target_link_libraries(test_cli PRIVATE hopperflow::io fmt::fmt nlohmann_json::nl
 target_compile_definitions(test_cli PRIVATE HOPPER_EXE="$<TARGET_FILE:hopper>")
 add_dependencies(test_cli hopper)
 gtest_discover_tests(test_cli PROPERTIES TIMEOUT 300)
+
+# Exit statuses, error prefixes and --json of the CLI (docs/cli.md), driven from Python.
+find_program(HOPPERFLOW_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT HOPPERFLOW_PYTHON)
+  find_program(HOPPERFLOW_PYTHON NAMES python3 REQUIRED)
+endif()
+add_test(NAME cli_conventions COMMAND ${HOPPERFLOW_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_conventions.py)
+set_tests_properties(cli_conventions PROPERTIES ENVIRONMENT "HOPPER=$<TARGET_FILE:hopper>" TIMEOUT 300)

@@ -101,6 +101,13 @@ class Conformance(unittest.TestCase):
         self.assertIn("element", bad)              # /observables/pairs: step, offset, i, j, count
         self.assertIn("observables-groups", bad)   # /observables/fields: not a particle subset
 
+    def test_old_layout_is_still_read(self):
+        import json
+        info = json.loads(runs.hopper("info", OLD_LAYOUT, "--json").stdout)
+        self.assertEqual((info["frames"], info["particles"], info["complete"]), (10, 80, True))
+        out = os.path.join(self.tmp.name, "old.gsd")
+        self.assertEqual(json.loads(runs.hopper("export", OLD_LAYOUT, "-o", out, "--json").stdout)["frames"], 5)
+
     def test_author_from_option(self):
         out = os.path.join(self.tmp.name, "authored.h5")
         scene = os.path.join(self.tmp.name, "hopper.toml")
