@@ -34,7 +34,7 @@ struct BoxFields {
   }
 };
 
-// Names of the BoxFields members as stored in /observables/fields/<name>.
+// Names of the BoxFields members as stored in /observables/field_<name>.
 inline constexpr std::string_view kFieldNames[] = {"count", "vx",  "vy",  "phi", "sxx",
                                                    "sxy",   "syx", "syy", "ncoll"};
 
