@@ -189,25 +189,14 @@ void run_command(const RunOptions& opt) {
   auto bytes = std::filesystem::file_size(out, ec);
   double rate = stats.wall_seconds > 0 ? static_cast<double>(stats.events) / stats.wall_seconds : 0;
   if (opt.json) {
-    nlohmann::json j;
-    j["output"] = out.string();
-    j["scene"] = scene.name;
-    j["scene_file"] = opt.scene_path;
-    j["particles"] = scene.n;
-    j["seed"] = scene.seed;
-    j["complete"] = true;
-    j["stop_reason"] = status.stop_reason;
-    j["clogged"] = clogged;
-    j["sim_time"] = stats.sim_time;
-    j["frames"] = stats.frames;
-    j["collisions"] = stats.collisions;
-    j["events"] = stats.events;
-    j["wall_seconds"] = stats.wall_seconds;
-    j["events_per_second"] = rate;
-    j["exits"] = last.exits;
-    j["reflections"] = last.reflections;
-    j["reinsertions"] = last.reinsertions;
-    j["file_bytes"] = ec ? 0 : bytes;
+    const nlohmann::json j = {
+        {"output", out.string()},      {"scene", scene.name},        {"scene_file", opt.scene_path},
+        {"particles", scene.n},        {"seed", scene.seed},         {"complete", true},
+        {"stop_reason", status.stop_reason}, {"clogged", clogged},   {"sim_time", stats.sim_time},
+        {"frames", stats.frames},      {"collisions", stats.collisions}, {"events", stats.events},
+        {"wall_seconds", stats.wall_seconds}, {"events_per_second", rate}, {"exits", last.exits},
+        {"reflections", last.reflections}, {"reinsertions", last.reinsertions},
+        {"file_bytes", ec ? std::uintmax_t{0} : bytes}};
     fmt::print("{}\n", j.dump(2));
     return;
   }

@@ -7,16 +7,17 @@ import time
 
 HOPPER = os.environ.get("HOPPER", "hopper")
 
+# A small hopper (72 disks in 8 x 16) whose disks reach the outlet within the first time unit.
 TINY = """version = 1
-name = "tiny"
-[particles]
-n = 80
-[box]
-width = 8
-height = 16
+name = "small"
 [hopper]
 opening = 3
 {hopper_extra}
+[box]
+width = 8
+height = 16
+[particles]
+n = 72
 [run]
 duration = {duration}
 tau = 0.05
