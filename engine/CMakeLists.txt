@@ -1,5 +1,5 @@
 # hopperflow::engine — the event-driven simulation. Links only core + fmt.
 add_library(hopperflow_engine STATIC
-  simulation.cpp predictors.cpp initial_state.cpp watchdog.cpp)
+  simulation.cpp boundary.cpp frame_accumulator.cpp watchdog.cpp predictors.cpp initial_state.cpp)
 add_library(hopperflow::engine ALIAS hopperflow_engine)
 target_link_libraries(hopperflow_engine PUBLIC hopperflow::core PRIVATE fmt::fmt)

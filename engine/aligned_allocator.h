@@ -7,7 +7,7 @@
 // 2 MiB boundary and ask the kernel for transparent huge pages (madvise:
 // Debian's default THP mode): a large system's events touch disks, lists and
 // heap entries all over tens of MB, and with 4 KiB pages many of those
-// accesses also miss the TLB (huge pages: gas N = 1e5 +12 %, docs/performance.md).
+// accesses also miss the TLB (docs/performance.md).
 //
 //   std::vector<std::uint32_t, AlignedAllocator<std::uint32_t>> v(16);
 //   reinterpret_cast<std::uintptr_t>(v.data()) % 64 == 0;   // true

@@ -30,7 +30,7 @@ struct PairImpulse {
 // Resolves a disk–disk collision in place. dr = r_j - r_i is the line of
 // centres, of any length: the rule needs no unit normal, so the collision
 // costs one division and no square root on the chain from the popped event to
-// the next predictions (gas N = 1000 +3 %). With n = dr/|dr| it is
+// the next predictions. With n = dr/|dr| it is
 // vn = (vj - vi).n, the elastic test -vn < u_cut, and the normal part of the
 // relative velocity scaled by -e, written in dr: q = (vj - vi).dr = vn |dr|.
 //

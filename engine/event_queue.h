@@ -15,8 +15,8 @@
 //   times t with trunc(t / w) = b) and an overflow list beyond the ring;
 //   when the heap runs empty, the next bucket moves into it. The heap then
 //   holds ~`horizon_target` keys instead of all N, so the root's sift-down
-//   after every event is short and stays in L1/L2 (gas N = 1e5 +7-9 %,
-//   N = 1000 +2.5-3 % with 32 keys), and a far key costs an append.
+//   after every event is short and stays in L1/L2, and a far key costs an
+//   append.
 //   Superseded far entries are left where they are and dropped when their
 //   bucket is reached (a far key's pos_ holds a stamp that only its latest
 //   entry carries). The width is tuned after every full turn of the ring so
@@ -131,8 +131,8 @@ class EventQueue {
       sift_down(i);
     }
   }
-  // (always_inline: with the horizon functions as more callers GCC stopped
-  // inlining the sifts into predict(), and the hopper ran 6 % slower.)
+  // always_inline: with the horizon functions as more callers GCC stopped
+  // inlining the sifts into predict(), at a measurable cost.
   [[gnu::always_inline]] void sift_up(std::uint32_t i) {
     const Entry e = heap_[i];
     while (i > 0) {
@@ -152,7 +152,7 @@ class EventQueue {
       const std::uint32_t last = first + kArity < n ? first + kArity : n;
       // In a heap larger than the L2 cache each level is a cache miss: the
       // grandchildren (16 entries, 256 bytes) are fetched while this level
-      // is compared. (In a small heap the extra work costs ~3 %.)
+      // is compared (in a small heap the extra work only costs).
       const std::uint32_t grand = kArity * first + 1;
       if (n >= kPrefetchFrom && grand < n)
         for (std::uint32_t g = 0; g < kArity * kArity; g += 4) __builtin_prefetch(&heap_[std::min(grand + g, n - 1)]);

@@ -58,7 +58,7 @@ class NeighbourLists {
   // i's list becomes `fresh` (n entries, `entry(j, c)` each, as add_pair
   // would make them). Partners that stay keep their entry for i; only the
   // lists of departed and new partners change, so a rebuild touches the
-  // partners' lists for the changes alone (gas +3-7 %).
+  // partners' lists for the changes alone.
   void relink(std::uint32_t i, const std::uint32_t* fresh, std::uint32_t n) {
     constexpr std::uint32_t kMaxOld = 32;  // bits of `kept`; longer lists take the plain path
     const std::uint32_t n_old = count(i);

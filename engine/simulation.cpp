@@ -29,17 +29,17 @@
 
 #include <algorithm>
 #include <cmath>
-#include <emmintrin.h>
 
 #include "core/error.h"
-#include "core/funnel.h"
 #include "engine/aligned_allocator.h"
+#include "engine/boundary.h"
 #include "engine/cell_grid.h"
 #include "engine/collision_rules.h"
+#include "engine/event.h"
 #include "engine/event_queue.h"
+#include "engine/frame_accumulator.h"
 #include "engine/initial_state.h"
 #include "engine/neighbour_lists.h"
-#include "engine/pair_counter.h"
 #include "engine/predictors.h"
 #include "engine/rng.h"
 #include "engine/watchdog.h"
@@ -48,22 +48,11 @@ namespace hopperflow::engine {
 
 namespace {
 
-enum class Kind : std::uint8_t { None, Disk, BoxExit, Wall, Corner, Outlet, Reinsert };
-
-// A disk's scheduled event (its earliest); the time is in the EventQueue and
-// in Disk::time.
-struct Event {
-  std::uint32_t partner = 0;
-  std::uint32_t partner_counter = 0;
-  Kind kind = Kind::None;
-  std::uint8_t aux = 0;
-};
-
 // Hot per-disk state: one 64-byte cache line, which also holds the disk's
-// scheduled event and its time, so popping an event and starting on it read
-// one line (paper hopper and gas N = 1000 +2-3 %; the mass is computed from
-// the radius, not stored), and a partner's prediction reads the time from the
-// line it loads anyway (the grid cell lives in NeighbourBox to make room).
+// scheduled event and its time, so popping an event and starting on it reads
+// one line (the mass is computed from the radius, not stored), and a
+// partner's prediction reads the time from the line it loads anyway (the
+// grid cell lives in NeighbourBox to make room).
 // The free-flight trajectory is stored as position and velocity extrapolated
 // to the common reference time t_ref:
 //   r(t) = (x, y) + (vx, vy) s + g s^2 / 2,   v(t) = (vx, vy) + g s,   s = t - t_ref,
@@ -84,7 +73,7 @@ static_assert(sizeof(Disk) == 64);
 // A disk's neighbour box: the square of half-width h around the position it
 // had when its neighbour list was built. The disk stays inside until its
 // box-exit event, which rebuilds the list around the new position. `near`
-// says which walls and opening corners a disk inside the box can reach.
+// says which walls and opening corners a disk inside the box can reach (NearBits).
 struct NeighbourBox {
   double cx, cy;
   double r;  // the disk's radius, copied here so a list rebuild reads one record per candidate
@@ -92,20 +81,13 @@ struct NeighbourBox {
   std::uint8_t near;
 };
 static_assert(sizeof(NeighbourBox) == 32);
-enum NearBits : std::uint8_t {
-  kNearLeft = 1, kNearRight = 2, kNearFloor = 4, kNearLid = 8, kNearCorner0 = 16, kNearCorner1 = 32,
-  kNearFunnel0 = 64, kNearFunnel1 = 128  // the inclined base walls of a funnel (core/funnel.h)
-};
-
-enum WallId : std::uint8_t { kLeft, kRight, kFloor, kLid, kFunnel0, kFunnel1 };
 enum BoxSide : std::uint8_t { kXLo, kXHi, kYLo, kYHi };
 
 // The cells a disk in a given cell can touch, as offsets from its cell
 // (own cell first), with the periodic image shift (in box lengths) to add to
 // positions read from each. Cells share one of 16 stencils by which edges
-// of the grid they lie on: a table per cell (64 bytes each, 3.2 MB at
-// N = 1e5) cost the gas at N = 1e5 2-3 % in cache misses, computing the
-// cells per rebuild cost N = 1000 1.5 %.
+// of the grid they lie on: a table per cell misses the cache at large N,
+// computing the cells at every rebuild costs more at small N.
 struct CellStencil {
   std::int32_t delta[9];
   std::int8_t sx[9], sy[9];  // image shift in periods: -1, 0, +1
@@ -115,26 +97,18 @@ static_assert(sizeof(CellStencil) <= 64);
 
 constexpr std::uint32_t kNoDisk = 0xFFFFFFFFu;
 
-// max(x, 0) as one maxsd: std::max compiled to a data-dependent branch here.
-inline double positive_part(double x) { return _mm_cvtsd_f64(_mm_max_sd(_mm_set_sd(x), _mm_setzero_pd())); }
-
 // Normal relative speeds below this fraction of the disks' speeds are
 // round-off (doubles carry ~1e-16): treated as grazing, not as a collision.
 constexpr double kGrazingSpeed = 1e-12;
-// From this many disks on (~11 MB of disk records, boxes and lists: the
-// L3 is 16 MB) the next event's data is prefetched a whole event ahead; in
-// the elastic gas +3-4 % at N = 7e4, +9 % at 1e5, +14 % at 2e5, neutral at
-// 1.6e4-4e4 and -2 to -4 % below, where everything is cached.
+// From this many disks on (~11 MB of disk records, boxes and lists, beyond a
+// typical L3) the next event's data is prefetched a whole event ahead; below,
+// where everything is cached, the prefetches only cost.
 constexpr std::uint32_t kPipelineFrom = 1u << 16;
 // How many keys the event queue keeps in its heap (EventQueue's horizon
-// mode; 0: a plain heap of all N keys). Measured on the gas (Intel Xeon,
-// 2026-12-15, ninth session): the whole heap is in L1 below ~500 disks, and
-// a plain heap is fastest there (-2.5 % with 32 keys at N = 300). From 512
-// disks on a heap of ~32 keys with the rest in time buckets is faster: +2.5-3 %
-// at N = 1000 (the hopper +1.5 %), +5-7 % at 2000-4000, +10 % at 8000 — the
-// root's sift-down after every event descends 2 levels instead of 5-7,
-// with its data-random branches. From 2^13 disks on, 256-1024 keys are best
-// (32 lost 1-2 % at 16 000); 1024 and 4096 gave the same at N = 1e5.
+// mode; 0: a plain heap of all N keys). Below ~500 disks the whole heap is
+// in L1 and a plain heap is fastest; above, a small heap with the rest in
+// time buckets saves the root's sift-down levels and their data-random
+// branches (docs/performance.md has the measurements).
 constexpr std::uint32_t kSmallHorizonFrom = 512, kSmallHorizonTarget = 32;
 constexpr std::uint32_t kLargeHorizonFrom = 1u << 13, kLargeHorizonTarget = 1024;
 constexpr std::uint32_t horizon_target(std::size_t n) {
@@ -149,18 +123,6 @@ struct StormEvent {
   std::uint8_t aux;
 };
 
-const char* kind_name(Kind k) {
-  switch (k) {
-    case Kind::Disk: return "disk";
-    case Kind::BoxExit: return "neighbour-box exit";
-    case Kind::Wall: return "wall";
-    case Kind::Corner: return "corner";
-    case Kind::Outlet: return "outlet";
-    case Kind::Reinsert: return "re-insertion";
-    default: return "none";
-  }
-}
-
 }  // namespace
 
 class SimulationImpl {
@@ -169,8 +131,7 @@ class SimulationImpl {
   RunStats run(double t_end, const Simulation::FrameSink& sink, const std::atomic<bool>* stop,
                const Simulation::ProgressSink& progress) {
     // The event loop compiled twice, so that cached systems run a loop
-    // without the prefetch code at all (with it, the hopper was 1.5 % slower
-    // through code layout alone, the branch never taken).
+    // without the prefetch code at all (its code layout alone slowed them).
     return pipeline_prefetch_ ? run_loop<true>(t_end, sink, stop, progress) : run_loop<false>(t_end, sink, stop, progress);
   }
   template <bool kPipeline>
@@ -204,50 +165,28 @@ class SimulationImpl {
   void add_energies(const Disk& d, Vec2 p, Vec2 v, double& ke, double& pe) const {
     const double m = mass_of(d.r);
     ke += 0.5 * m * norm2(v);
-    pe -= m * (gx_ * p.x + gy_ * p.y);
+    pe -= m * (gx() * p.x + gy() * p.y);
   }
 
-  // --- geometry helpers
+  // --- trajectories
+  double gx() const { return scene_.gravity.x; }
+  double gy() const { return scene_.gravity.y; }
   // Position and velocity of an active disk now.
-  Vec2 pos(const Disk& d) const { return {d.x + (d.vx + 0.5 * gx_ * s_) * s_, d.y + (d.vy + 0.5 * gy_ * s_) * s_}; }
-  Vec2 vel(const Disk& d) const { return {d.vx + gx_ * s_, d.vy + gy_ * s_}; }
+  Vec2 pos(const Disk& d) const { return {d.x + (d.vx + 0.5 * gx() * s_) * s_, d.y + (d.vy + 0.5 * gy() * s_) * s_}; }
+  Vec2 vel(const Disk& d) const { return {d.vx + gx() * s_, d.vy + gy() * s_}; }
   // Sets the trajectory through position p with velocity v now.
   void set_motion(Disk& d, Vec2 p, Vec2 v) const {
-    d.vx = v.x - gx_ * s_;
-    d.vy = v.y - gy_ * s_;
-    d.x = p.x - (d.vx + 0.5 * gx_ * s_) * s_;
-    d.y = p.y - (d.vy + 0.5 * gy_ * s_) * s_;
+    d.vx = v.x - gx() * s_;
+    d.vy = v.y - gy() * s_;
+    d.x = p.x - (d.vx + 0.5 * gx() * s_) * s_;
+    d.y = p.y - (d.vy + 0.5 * gy() * s_) * s_;
   }
   void set_now(double t) {
     now_ = t;
     s_ = now_ - t_ref_;
   }
   void rebase();
-  // Into [0, L) along a periodic direction; positions are never more than
-  // one period outside, so one conditional shift suffices.
-  double wrap_x(double x) const {
-    if (!px_) return x;
-    return x >= width_ ? x - width_ : (x < 0 ? x + width_ : x);
-  }
-  double wrap_y(double y) const {
-    if (!py_) return y;
-    return y >= height_ ? y - height_ : (y < 0 ? y + height_ : y);
-  }
-  Vec2 min_image(Vec2 d) const {
-    if (px_) {
-      if (d.x > 0.5 * width_) d.x -= width_;
-      else if (d.x < -0.5 * width_) d.x += width_;
-    }
-    if (py_) {
-      if (d.y > 0.5 * height_) d.y -= height_;
-      else if (d.y < -0.5 * height_) d.y += height_;
-    }
-    return d;
-  }
-  bool in_opening(double x) const {
-    x = wrap_x(x);
-    return x > open_lo_ && x < open_hi_;
-  }
+  Vec2 min_image(Vec2 d) const { return boundary_.min_image(d); }
 
   // Calls f(j, disk j, image shift) for every disk in the 3 x 3 cells around `cell`.
   template <class F>
@@ -300,22 +239,14 @@ class SimulationImpl {
   void try_reinsert(std::uint32_t i);
 
   // --- frames
-  void fill_counters(Diagnostics& dg) const;
+  Diagnostics counters() const;  // the cumulative counters, energies zero
   void start_window();
-  void finish_frame();
 
-  // scene constants
   enum class Shape : std::uint8_t { General, PeriodicGas, Container };
   Shape shape_ = Shape::General;  // which predict_as instantiation fits the scene
-  double width_, height_, gx_, gy_;
-  bool px_, py_, lid_, hopper_, gravity_;
-  double open_lo_ = 0, open_hi_ = 0;  // centre x range of the outlet
-  Vec2 corner_[2];
-  bool funnel_ = false;          // inclined base walls instead of the flat floor segments
-  FunnelWall funnel_wall_[2];
+  Boundary boundary_;             // walls, base, outlet, corners, lid, periodic directions
   double h_ = 0, reach_margin_ = 0;  // neighbour-box half-width; slack on every reach test
-  ContactLaw disk_law_, wall_law_, lid_law_;
-  double tau_;
+  ContactLaw disk_law_;
   std::int64_t total_frames_;
 
   std::vector<Disk, AlignedAllocator<Disk>> disks_;
@@ -338,15 +269,7 @@ class SimulationImpl {
   std::uint64_t events_done_ = 0, stale_ = 0, collisions_ = 0, wall_collisions_ = 0, exits_ = 0,
                 reflections_ = 0, reinsertions_ = 0;
 
-  // current window
-  Frame frame_;
-  std::int64_t window_index_ = 0;
-  double window_start_ = 0.0;
-  bool pairs_frame_ = false;
-  PairCounter pairs_;
-  double whole_stress_[4] = {0, 0, 0, 0};
-  std::uint64_t window_collisions_ = 0;
-  double ke_start_ = 0, pe_start_ = 0;
+  FrameAccumulator frames_;  // the current window
 
   // The watchdog's yardstick: v / d, v the fastest speed the scene's energy
   // supplies (its kinetic energy now plus a fall across the box), d the
@@ -361,18 +284,9 @@ SimulationImpl::SimulationImpl(const SceneDesc& scene)
   if (!(s.width > 0) || !(s.height > 0)) throw Error(fmt::format("box {} x {} must have positive size", s.width, s.height));
   if (!(s.tau > 0)) throw Error(fmt::format("run.tau = {} must be > 0", s.tau));
   if (s.n > 0xFFFFFFF0ll) throw Error(fmt::format("particles.n = {} is too large", s.n));
-  width_ = s.width;
-  height_ = s.height;
-  gx_ = s.gravity.x;
-  gy_ = s.gravity.y;
-  px_ = s.periodic_x;
-  py_ = s.periodic_y;
-  gravity_ = gx_ != 0.0 || gy_ != 0.0;
-  lid_ = s.lid && !py_;
-  hopper_ = s.has_outlet();
-  tau_ = s.tau;
-  if (!gravity_ && px_ && py_) shape_ = Shape::PeriodicGas;
-  else if (!px_ && !py_) shape_ = Shape::Container;
+  const bool gravity = s.gravity.x != 0.0 || s.gravity.y != 0.0;
+  if (!gravity && s.periodic_x && s.periodic_y) shape_ = Shape::PeriodicGas;
+  else if (!s.periodic_x && !s.periodic_y) shape_ = Shape::Container;
   total_frames_ = static_cast<std::int64_t>(std::floor(s.duration / s.tau + 1e-9));
 
   double dmax = 0, dmin = 1e300;
@@ -383,16 +297,6 @@ SimulationImpl::SimulationImpl(const SceneDesc& scene)
   }
 
   disk_law_ = {s.restitution, s.u_cut, 1.0, 0.0};
-  // Floor contact under gravity: keep a minimal bounce (0.1 u_cut) so resting
-  // disks cost a bounded number of events (see collision_rules.h).
-  const double min_speed = s.u_cut > 0 ? 0.1 * s.u_cut : 1e-6;
-  wall_law_ = {s.wall_normal_given ? s.wall_normal : s.restitution, s.u_cut, s.wall_tangential, min_speed};
-  lid_law_ = {1.0, 0.0, 1.0, min_speed};
-
-  if (hopper_) {
-    open_lo_ = 0.5 * (width_ - s.opening);
-    open_hi_ = 0.5 * (width_ + s.opening);
-  }
 
   Rng& rng = rng_;
   InitialState init = make_initial_state(s, rng);
@@ -404,16 +308,14 @@ SimulationImpl::SimulationImpl(const SceneDesc& scene)
   if (n > NeighbourLists::kMaxDisks) throw Error(fmt::format("particles.n = {} is too large", n));
   // The neighbour-box half-width h, from run.neighbour_box (smallest
   // diameters, default 0.25). Smaller boxes mean shorter lists but more
-  // frequent rebuilds, and the best width depends on the state: the dense
-  // hopper is equally fast at 0.1-0.25 and 1-3 % slower at 0.3; the gas at
-  // phi = 0.70 is 2-6 % faster at 0.3 for N = 1e5 (rebuilds miss the cache),
-  // but a 1e6-disk gas at phi = 0.785 12 % slower.
+  // frequent rebuilds; the best width depends on the state (docs/performance.md).
   if (!(s.neighbour_box > 0 && s.neighbour_box <= kMaxNeighbourBox))
     throw Error(fmt::format("run.neighbour_box = {} must be in (0, {}] smallest diameters", s.neighbour_box,
                             kMaxNeighbourBox));
   h_ = s.neighbour_box * dmin;
   reach_margin_ = 1e-9 * dmax;
-  grid_ = CellGrid(width_, height_, dmax + 2.0 * h_ + 2.0 * reach_margin_, px_, py_, n);
+  const double width = s.width, height = s.height;
+  grid_ = CellGrid(width, height, dmax + 2.0 * h_ + 2.0 * reach_margin_, s.periodic_x, s.periodic_y, n);
   // Three cells along a periodic direction keep the 3 x 3 neighbourhood free
   // of duplicate images.
   const double min_periodic = 3.0 * (dmax + 2.0 * h_ + 2.0 * reach_margin_);
@@ -422,27 +324,17 @@ SimulationImpl::SimulationImpl(const SceneDesc& scene)
                              "(the {:g} is twice run.neighbour_box = {:g} smallest diameters)",
                              key, length, 2.0 * h_, min_periodic, extent, 2.0 * h_, s.neighbour_box));
   };
-  if (px_ && grid_.nx() < 3) throw too_small("box.width", width_, "wide");
-  if (py_ && grid_.ny() < 3) throw too_small("box.height", height_, "high");
-  shift_x_[0] = -width_, shift_x_[1] = 0.0, shift_x_[2] = width_;
-  shift_y_[0] = -height_, shift_y_[1] = 0.0, shift_y_[2] = height_;
+  if (s.periodic_x && grid_.nx() < 3) throw too_small("box.width", width, "wide");
+  if (s.periodic_y && grid_.ny() < 3) throw too_small("box.height", height, "high");
+  shift_x_[0] = -width, shift_x_[1] = 0.0, shift_x_[2] = width;
+  shift_y_[0] = -height, shift_y_[1] = 0.0, shift_y_[2] = height;
   for (int sx = -1; sx <= 1; ++sx)
     for (int sy = -1; sy <= 1; ++sy) {
-      image_x_[NeighbourLists::code(sx, sy)] = sx * width_;
-      image_y_[NeighbourLists::code(sx, sy)] = sy * height_;
+      image_x_[NeighbourLists::code(sx, sy)] = sx * width;
+      image_y_[NeighbourLists::code(sx, sy)] = sy * height;
     }
   make_stencils();
-  if (hopper_) {
-    corner_[0] = {open_lo_, 0.0};
-    corner_[1] = {open_hi_, 0.0};
-  }
-  funnel_ = has_funnel(s);
-  if (funnel_ && px_) throw Error(fmt::format("hopper.funnel_angle = {} needs side walls (box.periodic_x = false)", s.funnel_angle));
-  if (funnel_) {
-    const auto walls = funnel_walls(s);
-    funnel_wall_[0] = walls[0];
-    funnel_wall_[1] = walls[1];
-  }
+  boundary_ = Boundary(s);
 
   disks_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -465,8 +357,7 @@ SimulationImpl::SimulationImpl(const SceneDesc& scene)
   queue_.reset(static_cast<std::uint32_t>(n) + 1, horizon_target(n));
   for (std::uint32_t i = 0; i < n; ++i) predict(i);
 
-  frame_.grid = FieldGrid::make(s.field_box, width_, height_);
-  frame_.fields.resize(frame_.grid.size());
+  frames_ = FrameAccumulator(s);
   start_window();
   schedule_tick();
   natural_rate_ = natural_rate();
@@ -482,7 +373,7 @@ double SimulationImpl::natural_rate() const {
     mass += mass_of(d.r);
   }
   if (!(mass > 0) || !(dmin < kNever)) return 0.0;
-  const double v2 = 2.0 * ke / mass + 2.0 * (std::abs(gx_) * width_ + std::abs(gy_) * height_);
+  const double v2 = 2.0 * ke / mass + 2.0 * (std::abs(gx()) * scene_.width + std::abs(gy()) * scene_.height);
   return std::sqrt(v2) / dmin;
 }
 
@@ -509,7 +400,8 @@ void SimulationImpl::make_stencils() {
     for (const auto& [ox, oy] : kOrder) {
       int dx = 0, dy = 0;
       std::int8_t sx = 0, sy = 0;
-      if (!step(ox, edges & 1, edges & 2, px_, nx, 1, dx, sx) || !step(oy, edges & 4, edges & 8, py_, ny, nx, dy, sy))
+      if (!step(ox, edges & 1, edges & 2, scene_.periodic_x, nx, 1, dx, sx) ||
+          !step(oy, edges & 4, edges & 8, scene_.periodic_y, ny, nx, dy, sy))
         continue;
       st.delta[st.n] = dx + dy;
       st.sx[st.n] = sx;
@@ -525,7 +417,7 @@ void SimulationImpl::make_stencils() {
 }
 
 void SimulationImpl::schedule_tick() {
-  const double t = window_index_ < total_frames_ ? (window_index_ + 1) * tau_ : kNever;
+  const double t = frames_.index() < total_frames_ ? (frames_.index() + 1) * scene_.tau : kNever;
   queue_.update(tick_key_, t);
 }
 
@@ -547,11 +439,12 @@ void SimulationImpl::predict_as(std::uint32_t i, std::uint32_t exclude) {
   const NeighbourBox& box = boxes_[i];
 
   // Leaving the neighbour box (quadratic in time under gravity).
+  [[maybe_unused]] const Vec2 g{gx(), gy()};
   if constexpr (kGravity) {
-    consider(first_downward_crossing(p.x - (box.cx - h_), v.x, gx_), Kind::BoxExit, kXLo);
-    consider(first_downward_crossing((box.cx + h_) - p.x, -v.x, -gx_), Kind::BoxExit, kXHi);
-    consider(first_downward_crossing(p.y - (box.cy - h_), v.y, gy_), Kind::BoxExit, kYLo);
-    consider(first_downward_crossing((box.cy + h_) - p.y, -v.y, -gy_), Kind::BoxExit, kYHi);
+    consider(first_downward_crossing(p.x - (box.cx - h_), v.x, g.x), Kind::BoxExit, kXLo);
+    consider(first_downward_crossing((box.cx + h_) - p.x, -v.x, -g.x), Kind::BoxExit, kXHi);
+    consider(first_downward_crossing(p.y - (box.cy - h_), v.y, g.y), Kind::BoxExit, kYLo);
+    consider(first_downward_crossing((box.cy + h_) - p.y, -v.y, -g.y), Kind::BoxExit, kYHi);
   } else {
     // Branch-free: which side comes first is data-random.
     const double tx = interval_exit_time(p.x - (box.cx - h_), (box.cx + h_) - p.x, v.x);
@@ -563,35 +456,7 @@ void SimulationImpl::predict_as(std::uint32_t i, std::uint32_t exclude) {
   }
 
   // Walls, floor, outlet and lid: only those a disk inside its box can reach.
-  if constexpr (kWalls) {
-    if (box.near & kNearLeft) consider(first_downward_crossing(p.x - d.r, v.x, gx_), Kind::Wall, kLeft);
-    if (box.near & kNearRight) consider(first_downward_crossing(width_ - d.r - p.x, -v.x, -gx_), Kind::Wall, kRight);
-    if (box.near & kNearFloor) {
-      const double t_floor = first_downward_crossing(p.y - d.r, v.y, gy_);
-      if (!hopper_) {
-        consider(t_floor, Kind::Wall, kFloor);
-      } else {
-        if (t_floor < best && !funnel_ && !in_opening(p.x + (v.x + 0.5 * gx_ * t_floor) * t_floor))
-          consider(t_floor, Kind::Wall, kFloor);
-        const double t_out = first_downward_crossing(p.y, v.y, gy_);
-        if (t_out < best && in_opening(p.x + (v.x + 0.5 * gx_ * t_out) * t_out)) consider(t_out, Kind::Outlet, 0);
-      }
-    }
-    if (box.near & kNearLid) consider(first_downward_crossing(height_ - d.r - p.y, -v.y, -gy_), Kind::Wall, kLid);
-    // Funnel walls: the gap to the wall's line is a quadratic in time; a
-    // contact counts only on the segment's side of the opening corner (past
-    // it, the corner point is what the disk can hit).
-    if (box.near & (kNearFunnel0 | kNearFunnel1)) {  // one test on a flat base's path
-      for (int c = 0; c < 2; ++c) {
-        if (!(box.near & (c == 0 ? kNearFunnel0 : kNearFunnel1))) continue;
-        const FunnelWall& w = funnel_wall_[c];
-        const double t = first_downward_crossing(dot(w.normal, p - w.corner) - d.r, dot(w.normal, v),
-                                                 w.normal.x * gx_ + w.normal.y * gy_);
-        if (t < best && dot(w.along, p + t * v + (0.5 * t * t) * Vec2{gx_, gy_} - w.corner) >= 0.0)
-          consider(t, Kind::Wall, static_cast<std::uint8_t>(kFunnel0 + c));
-      }
-    }
-  }
+  if constexpr (kWalls) boundary_.predict_walls(p, v, g, d.r, box.near, best, consider);
 
   // Disk–disk: the neighbour list, each entry with its periodic image.
   // Equal accelerations cancel: relative motion is a straight line, computed
@@ -616,8 +481,7 @@ void SimulationImpl::predict_as(std::uint32_t i, std::uint32_t exclude) {
     // A contact after the partner's own next event is left to the partner:
     // every event ends in a re-prediction of its disk (or takes the disk out
     // of all lists), which scans this pair again (lists are symmetric), so
-    // scheduling it here would only make a stale event. Stale pops per
-    // collision 0.29 -> 0.12 in the gas, 0.06 -> 0.02 in the hopper; the
+    // scheduling it here would only make a stale event (fewer stale pops); the
     // tighter bound also prunes more candidates before the square root.
     const double bound = std::min(best, o.time - now);
     // Skip receding pairs and (the contact time being at least c2 / (-2 b))
@@ -634,12 +498,7 @@ void SimulationImpl::predict_as(std::uint32_t i, std::uint32_t exclude) {
   }
 
   // Opening corners: quartic, only on the window up to the earliest event so far.
-  for (int c = 0; c < (kWalls ? 2 : 0); ++c) {
-    if (!(box.near & (c == 0 ? kNearCorner0 : kNearCorner1))) continue;
-    const Vec2 rel = min_image(p - corner_[c]);
-    const double window = std::min(best, 1e6);
-    consider(corner_time(rel, v, {gx_, gy_}, d.r, window), Kind::Corner, static_cast<std::uint8_t>(c));
-  }
+  if constexpr (kWalls) boundary_.predict_corners(p, v, g, d.r, box.near, best, consider);
 
   disks_[i].event = ev;
   schedule(i, best < kNever ? now_ + best : kNever);
@@ -659,35 +518,12 @@ void SimulationImpl::place_box(std::uint32_t i) {
     stored += shift;
     now = std::min(now + shift, std::nextafter(length, 0.0));
   };
-  if (px_) into_period(d.x, p.x, width_);
-  if (py_) into_period(d.y, p.y, height_);
+  if (scene_.periodic_x) into_period(d.x, p.x, scene_.width);
+  if (scene_.periodic_y) into_period(d.y, p.y, scene_.height);
   NeighbourBox& box = boxes_[i];
   box.cx = p.x;
   box.cy = p.y;
-  const double reach = d.r + reach_margin_;
-  std::uint8_t near = 0;
-  if (!px_) {
-    if (p.x - h_ <= reach) near |= kNearLeft;
-    if (p.x + h_ >= width_ - reach) near |= kNearRight;
-  }
-  if (!py_) {
-    if (p.y - h_ <= reach) near |= kNearFloor;
-    if (lid_ && p.y + h_ >= height_ - reach) near |= kNearLid;
-  }
-  if (funnel_)
-    for (int c = 0; c < 2; ++c) {
-      // The lowest point of the box relative to the wall's line.
-      const FunnelWall& w = funnel_wall_[c];
-      if (dot(w.normal, p - w.corner) - h_ * (std::abs(w.normal.x) + std::abs(w.normal.y)) <= reach)
-        near |= c == 0 ? kNearFunnel0 : kNearFunnel1;
-    }
-  if (hopper_)
-    for (int c = 0; c < 2; ++c) {
-      const Vec2 rel = min_image(p - corner_[c]);
-      const double gx = positive_part(std::abs(rel.x) - h_), gy = positive_part(std::abs(rel.y) - h_);
-      if (gx * gx + gy * gy <= reach * reach) near |= c == 0 ? kNearCorner0 : kNearCorner1;
-    }
-  box.near = near;
+  box.near = boundary_.near(p, h_, d.r + reach_margin_);
   const int cell = grid_.cell_of(p.x, p.y);
   if (cell != box.cell) {
     if (box.cell >= 0) grid_.remove(i, box.cell);
@@ -702,7 +538,7 @@ std::uint32_t SimulationImpl::collect_box_neighbours(std::uint32_t i) {
   const int cell = bi.cell;
   const CellStencil& st = stencil(cell);
   // Beyond the L3 cache the members' boxes are the misses: request every
-  // one before the first is tested, so that they overlap (gas N = 1e5 +6-9 %).
+  // one before the first is tested, so that they overlap.
   if (pipeline_prefetch_)
     for (int q = 0; q < st.n; ++q) {
       const int c = cell + st.delta[q];
@@ -722,14 +558,13 @@ std::uint32_t SimulationImpl::collect_box_neighbours(std::uint32_t i) {
       const std::uint32_t j = members[k];
       const NeighbourBox& bj = boxes_[j];
       // Closest approach of the two boxes (each disk may be anywhere in its own).
-      const double gx = positive_part(std::abs(bj.cx + ox) - 2.0 * h_);
-      const double gy = positive_part(std::abs(bj.cy + oy) - 2.0 * h_);
+      const double gap_x = positive_part(std::abs(bj.cx + ox) - 2.0 * h_);
+      const double gap_y = positive_part(std::abs(bj.cy + oy) - 2.0 * h_);
       const double reach = ri + bj.r + reach_margin_;
       // Written always, kept (the count advances) if within reach: about a
-      // third are, at random, and a branch on it mispredicted often (this
-      // form made the gas at N = 1000 3.5 % faster).
+      // third are, at random, and a branch on it mispredicted often.
       out[n] = NeighbourLists::entry(j, code);
-      n += static_cast<std::uint32_t>((gx * gx + gy * gy <= reach * reach) & (j != i));
+      n += static_cast<std::uint32_t>((gap_x * gap_x + gap_y * gap_y <= reach * reach) & (j != i));
     }
   }
   return n;
@@ -777,7 +612,7 @@ void SimulationImpl::do_disk_disk(std::uint32_t i, std::uint32_t j) {
   // pair is looked at again after either disk's next event. The test,
   // -vn > k (|va| + |vb|), is written in q = vn |dr|; nearly every collision
   // passes its square-root-free form, as (|va| + |vb|)^2 <= 2 (|va|^2 + |vb|^2),
-  // and the exact test decides the rest (gas N = 1000 +2 %, the hopper +3 %).
+  // and the exact test decides the rest.
   const double q = dot(vb - va, dr);
   const bool clear = q < 0.0 && q * q > 2.0 * kGrazingSpeed * kGrazingSpeed * (norm2(va) + norm2(vb)) * norm2(dr);
   if (!clear && !(-q > kGrazingSpeed * (norm(va) + norm(vb)) * norm(dr))) {
@@ -798,27 +633,10 @@ void SimulationImpl::do_disk_disk(std::uint32_t i, std::uint32_t j) {
   ++a.counter;
   ++b.counter;
   ++collisions_;
-  ++window_collisions_;
-  ++frame_.collisions[i];
-  ++frame_.collisions[j];
   // Stress: I on j times r = r_j - r_i, attributed to the box of the contact point.
-  const Vec2 imp = p.along * dr;
-  const double sxx = imp.x * dr.x, sxy = imp.x * dr.y, syx = imp.y * dr.x, syy = imp.y * dr.y;
   const double to_contact = a.r / (a.r + b.r);  // the contact point, to round-off
-  const double cx = wrap_x(pa.x + to_contact * dr.x), cy = wrap_y(pa.y + to_contact * dr.y);
-  const FieldGrid& g = frame_.grid;
-  const std::size_t box = g.index(g.ix_of(cx), g.iy_of(cy));
-  BoxFields& f = frame_.fields;
-  f.sxx[box] += sxx;
-  f.sxy[box] += sxy;
-  f.syx[box] += syx;
-  f.syy[box] += syy;
-  f.ncoll[box] += 1.0;
-  whole_stress_[0] += sxx;
-  whole_stress_[1] += sxy;
-  whole_stress_[2] += syx;
-  whole_stress_[3] += syy;
-  if (pairs_frame_) pairs_.add(i, j);
+  const Vec2 contact{boundary_.wrap_x(pa.x + to_contact * dr.x), boundary_.wrap_y(pa.y + to_contact * dr.y)};
+  frames_.add_collision(i, j, contact, p.along, dr);
   predict(i);
   predict(j);
 }
@@ -871,31 +689,7 @@ void SimulationImpl::do_box_exit(std::uint32_t i) {
 void SimulationImpl::do_wall(std::uint32_t i, std::uint8_t wall) {
   Disk& d = disks_[i];
   Vec2 p = pos(d), v = vel(d);
-  switch (wall) {  // snap to exact contact (removes round-off overlap), then bounce
-    case kLeft:
-      p.x = d.r;
-      collide_wall(v, {1, 0}, wall_law_);
-      break;
-    case kRight:
-      p.x = width_ - d.r;
-      collide_wall(v, {-1, 0}, wall_law_);
-      break;
-    case kFloor:
-      p.y = d.r;
-      collide_wall(v, {0, 1}, wall_law_);
-      break;
-    case kFunnel0:
-    case kFunnel1: {
-      const FunnelWall& w = funnel_wall_[wall - kFunnel0];
-      p += (d.r - dot(w.normal, p - w.corner)) * w.normal;
-      collide_wall(v, w.normal, wall_law_);
-      break;
-    }
-    default:
-      p.y = height_ - d.r;
-      collide_wall(v, {0, -1}, lid_law_);
-      break;
-  }
+  boundary_.collide(wall, d.r, p, v);
   set_motion(d, p, v);
   ++d.counter;
   ++wall_collisions_;
@@ -904,14 +698,8 @@ void SimulationImpl::do_wall(std::uint32_t i, std::uint8_t wall) {
 
 void SimulationImpl::do_corner(std::uint32_t i, std::uint8_t c) {
   Disk& d = disks_[i];
-  const Vec2 rel = min_image(pos(d) - corner_[c]);
-  const double dist = norm(rel);
-  const Vec2 n = dist > 0 ? (1.0 / dist) * rel : Vec2{0, 1};
-  // Snap to exact contact (removes round-off overlap) and bounce off the point;
-  // moved from where it is, not wrapped: the trajectory keeps its period.
-  const Vec2 p = pos(d) + (d.r * n - rel);
-  Vec2 v = vel(d);
-  collide_wall(v, n, wall_law_);
+  Vec2 p = pos(d), v = vel(d);
+  boundary_.collide_corner(c, d.r, p, v);
   set_motion(d, p, v);
   ++d.counter;
   ++wall_collisions_;
@@ -922,8 +710,7 @@ void SimulationImpl::do_outlet(std::uint32_t i) {
   Disk& d = disks_[i];
   Vec2 p = pos(d), v = vel(d);
   if (rng_.uniform() < scene_.reflect_probability) {
-    p.y = 0.0;
-    collide_wall(v, {0, 1}, wall_law_);
+    boundary_.reflect_at_outlet(p, v);
     set_motion(d, p, v);
     ++d.counter;
     ++reflections_;
@@ -944,19 +731,18 @@ void SimulationImpl::do_outlet(std::uint32_t i) {
 
 void SimulationImpl::try_reinsert(std::uint32_t i) {
   Disk& d = disks_[i];
-  const double y = height_ - d.r;
   for (int attempt = 0; attempt < kReinsertAttempts; ++attempt) {
-    const double x = px_ ? rng_.uniform(0.0, width_) : rng_.uniform(d.r, width_ - d.r);
-    const int c = grid_.cell_of(x, y);
+    const Vec2 at = boundary_.reinsertion_point(rng_, d.r);
+    const int c = grid_.cell_of(at.x, at.y);
     bool free = true;
     for_each_neighbour(c, [&](std::uint32_t, const Disk& o, Vec2 shift) {
-      const Vec2 dr = pos(o) + shift - Vec2{x, y};
+      const Vec2 dr = pos(o) + shift - at;
       const double sig = d.r + o.r;
       if (norm2(dr) <= sig * sig * (1.0 + 1e-9)) free = false;
     });
     if (!free) continue;
     const Vec2 v = scene_.reinsert_zero_velocity ? Vec2{0, 0} : Vec2{d.vx, d.vy};
-    set_motion(d, {x, y}, v);
+    set_motion(d, at, v);
     rebuild(i);
     ++d.counter;
     ++reinsertions_;
@@ -985,75 +771,20 @@ void SimulationImpl::rebase() {
 void SimulationImpl::start_window() {
   rebase();
   const std::size_t n = disks_.size();
-  window_start_ = now_;
-  frame_.position.resize(n);
-  frame_.velocity.resize(n);
-  frame_.collisions.assign(n, 0);
-  BoxFields& f = frame_.fields;
-  const FieldGrid& g = frame_.grid;
-  for (auto* v : {&f.count, &f.vx, &f.vy, &f.phi, &f.sxx, &f.sxy, &f.syx, &f.syy, &f.ncoll})
-    std::fill(v->begin(), v->end(), 0.0);
+  frames_.start(now_, n, scene_.pairs_every);
   double ke = 0, pe = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const Disk& d = disks_[i];
-    Vec2 p, v;
-    if (waiting(i)) {  // waiting for re-insertion: parked, at rest, not in any field
-      p = {d.x, d.y};
-      v = {0, 0};
-    } else {
-      p = pos(d);
-      v = vel(d);
-      const std::size_t box = g.index(g.ix_of(wrap_x(p.x)), g.iy_of(wrap_y(p.y)));
-      f.count[box] += 1;
-      f.vx[box] += v.x;
-      f.vy[box] += v.y;
-      f.phi[box] += M_PI * d.r * d.r;
-      add_energies(d, p, v, ke, pe);
+    if (waiting(i)) {
+      frames_.add_waiting(i, {d.x, d.y});
+      continue;
     }
-    frame_.position[i] = {wrap_x(p.x), wrap_y(p.y)};  // a periodic trajectory may run up to h past the edge
-    frame_.velocity[i] = v;
+    const Vec2 p = pos(d), v = vel(d);
+    // A periodic trajectory may run up to h past the edge.
+    frames_.add_disk(i, {boundary_.wrap_x(p.x), boundary_.wrap_y(p.y)}, v, M_PI * d.r * d.r);
+    add_energies(d, p, v, ke, pe);
   }
-  for (int iy = 0; iy < g.ny; ++iy)
-    for (int ix = 0; ix < g.nx; ++ix) {
-      const std::size_t b = g.index(ix, iy);
-      if (f.count[b] > 0) {
-        f.vx[b] /= f.count[b];
-        f.vy[b] /= f.count[b];
-      }
-      f.phi[b] /= g.area(ix, iy);
-    }
-  ke_start_ = ke;
-  pe_start_ = pe;
-  pairs_frame_ = scene_.pairs_every > 0 && window_index_ % scene_.pairs_every == 0;
-  pairs_.clear();
-  window_collisions_ = 0;
-  for (double& s : whole_stress_) s = 0.0;
-}
-
-void SimulationImpl::finish_frame() {
-  frame_.index = window_index_;
-  frame_.time = window_start_;
-  frame_.tau = now_ - window_start_;
-  const double tau = frame_.tau > 0 ? frame_.tau : tau_;
-  BoxFields& f = frame_.fields;
-  const FieldGrid& g = frame_.grid;
-  for (int iy = 0; iy < g.ny; ++iy)
-    for (int ix = 0; ix < g.nx; ++ix) {
-      const std::size_t b = g.index(ix, iy);
-      const double norm_ = 1.0 / (tau * g.area(ix, iy));
-      f.sxx[b] *= norm_;
-      f.sxy[b] *= norm_;
-      f.syx[b] *= norm_;
-      f.syy[b] *= norm_;
-    }
-  frame_.pairs.clear();
-  if (pairs_frame_) pairs_.sorted(frame_.pairs);
-  Diagnostics& dg = frame_.diag;
-  dg.kinetic_energy = ke_start_;
-  dg.potential_energy = pe_start_;
-  fill_counters(dg);
-  const double whole = 1.0 / (tau * width_ * height_);
-  for (int k = 0; k < 4; ++k) dg.stress[k] = whole_stress_[k] * whole;
+  frames_.close_snapshot(ke, pe);
 }
 
 template <bool kPipeline>
@@ -1067,7 +798,7 @@ RunStats SimulationImpl::run_loop(double t_end, const Simulation::FrameSink& sin
   const std::uint64_t events_start = events_done_, coll_start = collisions_;
   std::int64_t frames = 0;
   // Ticks fall on k * tau; let the last one through despite round-off in k * tau.
-  const double limit = t_end >= scene_.duration ? std::max(t_end, total_frames_ * tau_) : t_end;
+  const double limit = t_end >= scene_.duration ? std::max(t_end, total_frames_ * scene_.tau) : t_end;
 
   for (;;) {
     const double t = queue_.top_time();
@@ -1078,10 +809,10 @@ RunStats SimulationImpl::run_loop(double t_end, const Simulation::FrameSink& sin
     const std::uint32_t key = queue_.top_key();
     set_now(t);
     if (key == tick_key_) {
-      finish_frame();
+      const Frame& frame = frames_.finish(now_, scene_, counters());
       ++frames;
-      if (sink) sink(frame_);
-      ++window_index_;
+      if (sink) sink(frame);
+      frames_.next();
       start_window();
       schedule_tick();
       // A frame costs O(N) anyway: stop flag and clock are read at every one,
@@ -1200,12 +931,7 @@ double SimulationImpl::max_overlap() const {
     for_each_neighbour(boxes_[i].cell, [&](std::uint32_t j, const Disk& o, Vec2 shift) {
       if (j > i) worst = std::max(worst, d.r + o.r - norm(pos(o) + shift - pi));
     });
-    // Walls and corners.
-    if (!px_) worst = std::max({worst, d.r - pi.x, pi.x - (width_ - d.r)});
-    if (!py_ && lid_) worst = std::max(worst, pi.y - (height_ - d.r));
-    if (!py_ && (!hopper_ || !in_opening(pi.x))) worst = std::max(worst, d.r - pi.y);
-    if (hopper_)
-      for (const Vec2& c : corner_) worst = std::max(worst, d.r - norm(min_image(pi - c)));
+    worst = std::max(worst, boundary_.overlap(pi, d.r));
   }
   return worst;
 }
@@ -1217,37 +943,38 @@ void SimulationImpl::set_state(const std::vector<Vec2>& position, const std::vec
   rebase();  // s_ = 0: stored values are plain positions and velocities
   for (std::uint32_t i = 0; i < disks_.size(); ++i) {
     Disk& d = disks_[i];
-    d.x = wrap_x(position[i].x);
-    d.y = wrap_y(position[i].y);
+    d.x = boundary_.wrap_x(position[i].x);
+    d.y = boundary_.wrap_y(position[i].y);
     d.vx = velocity[i].x;
     d.vy = velocity[i].y;
     ++d.counter;  // a disk waiting for re-insertion is placed too (place_box files it)
   }
   relink_all();
   for (std::uint32_t i = 0; i < disks_.size(); ++i) predict(i);
-  if (now_ == window_start_) start_window();  // the snapshot of this window shows the new state
+  if (now_ == frames_.window_start()) start_window();  // the snapshot of this window shows the new state
   natural_rate_ = natural_rate();
 }
 
 Diagnostics SimulationImpl::diagnostics() const {
-  Diagnostics dg;
+  Diagnostics dg = counters();
   for (std::size_t i = 0; i < disks_.size(); ++i) {
     const Disk& d = disks_[i];
     if (waiting(i)) continue;
     add_energies(d, pos(d), vel(d), dg.kinetic_energy, dg.potential_energy);
   }
-  fill_counters(dg);
   return dg;
 }
 
-void SimulationImpl::fill_counters(Diagnostics& dg) const {
+Diagnostics SimulationImpl::counters() const {
+  Diagnostics dg;
   dg.events = events_done_;
   dg.collisions = collisions_;
   dg.wall_collisions = wall_collisions_;
   dg.exits = exits_;
   dg.reflections = reflections_;
   dg.reinsertions = reinsertions_;
-  dg.window_collisions = window_collisions_;
+  dg.window_collisions = frames_.window_collisions();
+  return dg;
 }
 
 std::size_t SimulationImpl::bytes() const {
@@ -1256,8 +983,7 @@ std::size_t SimulationImpl::bytes() const {
          lists_.bytes() +
          queue_.bytes() + grid_.bytes() +
          radius_.capacity() * sizeof(double) + species_.capacity() * sizeof(int) +
-         frame_.position.capacity() * 2 * sizeof(Vec2) + frame_.collisions.capacity() * sizeof(std::uint32_t) +
-         pairs_.bytes() + frame_.pairs.capacity() * sizeof(PairCount);
+         frames_.bytes();
 }
 
 // --- Simulation (pimpl)
