@@ -17,6 +17,9 @@ option(HOPPER_NATIVE "Tune for this CPU (-march=native); results may differ from
 if(HOPPER_NATIVE)
   add_compile_options(-march=native)
 endif()
+# BUILD_TESTING=OFF builds the program alone: no tests, no bench_engine, and
+# GoogleTest and Google Benchmark are not needed.
+option(BUILD_TESTING "Build the tests and benchmarks (needs GoogleTest and Google Benchmark)" ON)
 
 find_package(PkgConfig REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -33,8 +36,10 @@ pkg_check_modules(EGL IMPORTED_TARGET egl)
 pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavcodec libavformat libswscale libavutil)
 # Vector figures (hopper figures --format pdf); Debian's libcairo2-dev.
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-ft cairo-pdf)
-find_package(GTest REQUIRED)
-find_package(benchmark REQUIRED)
+if(BUILD_TESTING)
+  find_package(GTest REQUIRED)
+  find_package(benchmark REQUIRED)
+endif()
 
 # Layering (enforced by the link graph):
 #   core  <- engine            (engine knows nothing of HDF5, GL or analysis)
@@ -50,7 +55,9 @@ add_subdirectory(io)
 add_subdirectory(analysis)
 add_subdirectory(render)
 add_subdirectory(app)
-add_subdirectory(bench)
 
-enable_testing()
-add_subdirectory(tests)
+if(BUILD_TESTING)
+  add_subdirectory(bench)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -2,14 +2,15 @@
 # colormaps, contours and FFmpeg movies; cairo for PDF figures.
 #
 # Two libraries, so that drawing does not depend on run files:
-#   hopperflow::render_base  render/*.cpp (context, image, text, draw, contour,
-#                            colormap, video encoder, hopper view); core only:
-#                            it draws Frames/fields handed to it
-#   hopperflow::render       render/plot/*.cpp + render/figures/*.cpp + render/movie/*.cpp
+#   hopperflow::render_base  the files directly in render/ (context, image, text,
+#                            draw, contour, colormap, video encoder, hopper view);
+#                            core only: it draws Frames/fields handed to it
+#   hopperflow::render       render/plot/, render/figures/, render/movie/
 #                            (run files -> movies and figures), linking render_base, io and analysis
-# The globs pick up new files (CONFIGURE_DEPENDS re-runs them at build time).
-file(GLOB HOPPER_RENDER_BASE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_library(hopperflow_render_base STATIC ${HOPPER_RENDER_BASE_SOURCES})
+# A new source file is added to its list here.
+add_library(hopperflow_render_base STATIC
+  colormap.cpp colormap_tables.cpp contour.cpp draw.cpp gl_context.cpp hopper_view.cpp image.cpp text.cpp
+  video_encoder.cpp)
 add_library(hopperflow::render_base ALIAS hopperflow_render_base)
 target_link_libraries(hopperflow_render_base
   PUBLIC hopperflow::core fmt::fmt
@@ -19,15 +20,11 @@ if(TARGET PkgConfig::EGL)  # optional second GL backend (EGL surfaceless)
   target_compile_definitions(hopperflow_render_base PRIVATE HOPPER_HAVE_EGL=1)
 endif()
 
-file(GLOB HOPPER_RENDER_FIGURE_SOURCES CONFIGURE_DEPENDS
-  ${CMAKE_CURRENT_SOURCE_DIR}/plot/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/figures/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/movie/*.cpp)
-if(HOPPER_RENDER_FIGURE_SOURCES)
-  add_library(hopperflow_render STATIC ${HOPPER_RENDER_FIGURE_SOURCES})
-  target_link_libraries(hopperflow_render PUBLIC hopperflow_render_base hopperflow::io hopperflow::analysis
-    PRIVATE PkgConfig::OSMESA PkgConfig::FFMPEG PNG::PNG Freetype::Freetype PkgConfig::CAIRO)
-else()
-  add_library(hopperflow_render INTERFACE)
-  target_link_libraries(hopperflow_render INTERFACE hopperflow_render_base hopperflow::io hopperflow::analysis)
-endif()
+add_library(hopperflow_render STATIC
+  plot/figure.cpp plot/figure_file.cpp plot/layout.cpp plot/plot_csv.cpp plot/plot_render.cpp plot/rich_text.cpp
+  plot/ticks.cpp
+  figures/curves.cpp figures/figures.cpp figures/maps.cpp figures/sweep.cpp
+  movie/movie.cpp)
+target_link_libraries(hopperflow_render PUBLIC hopperflow_render_base hopperflow::io hopperflow::analysis
+  PRIVATE PkgConfig::OSMESA PkgConfig::FFMPEG PNG::PNG Freetype::Freetype PkgConfig::CAIRO)
 add_library(hopperflow::render ALIAS hopperflow_render)
