@@ -1,9 +1,16 @@
-# The `hopper` executable: one source file per subcommand.
-add_executable(hopper
-  main.cpp cmd_run.cpp cmd_info.cpp cmd_bench.cpp cmd_analyze.cpp
+# hopperflow::app — the subcommands, one source file each (registered in
+# commands.h); tests link it to drive a command in-process. The `hopper`
+# executable is main.cpp over it.
+add_library(hopperflow_app STATIC
+  cmd_run.cpp cmd_info.cpp cmd_bench.cpp cmd_analyze.cpp
   cmd_render.cpp cmd_figures.cpp cmd_reproduce.cpp cmd_export.cpp)
-target_link_libraries(hopper PRIVATE hopperflow::core hopperflow::engine hopperflow::scene
-  hopperflow::io hopperflow::analysis hopperflow::render CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json Threads::Threads)
+add_library(hopperflow::app ALIAS hopperflow_app)
+target_link_libraries(hopperflow_app PUBLIC hopperflow::core CLI11::CLI11
+  PRIVATE hopperflow::engine hopperflow::scene hopperflow::io hopperflow::analysis hopperflow::render
+  fmt::fmt nlohmann_json::nlohmann_json Threads::Threads)
+
+add_executable(hopper main.cpp)
+target_link_libraries(hopper PRIVATE hopperflow::app fmt::fmt)
 
 # hopper.1 from `hopper --help` when help2man is installed (optional: a failure only warns).
 find_program(HELP2MAN_EXECUTABLE help2man)

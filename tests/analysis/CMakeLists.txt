@@ -1,13 +1,13 @@
 # Analysis tests on synthetic data with known answers (default suite, fast).
 add_executable(test_analysis test_correlation.cpp test_fit.cpp test_chains.cpp test_sweep.cpp
   test_momentum_balance.cpp)
-target_link_libraries(test_analysis PRIVATE hopperflow::analysis GTest::gtest_main)
+target_link_libraries(test_analysis PRIVATE hopperflow::analysis_arrays GTest::gtest_main)
 gtest_discover_tests(test_analysis)
 
 # analyze_run and `hopper analyze` on synthetic run files written by io::RunWriter.
-add_executable(test_analysis_run test_run_analysis.cpp ${PROJECT_SOURCE_DIR}/app/cmd_analyze.cpp)
-target_link_libraries(test_analysis_run PRIVATE hopperflow::analysis hopperflow::io hopperflow::scene
-  CLI11::CLI11 GTest::gtest_main)
+add_executable(test_analysis_run test_run_analysis.cpp)
+target_link_libraries(test_analysis_run PRIVATE hopperflow::app hopperflow::analysis hopperflow::io hopperflow::scene
+  GTest::gtest_main)
 gtest_discover_tests(test_analysis_run)
 
 # Paper-size performance (writes a ~20 000-frame synthetic run once): ctest -L validate.
