@@ -1,8 +1,9 @@
-# Each area keeps its tests in its own folder and CMakeLists.
-#   default suite: `ctest`            long physics validations: `ctest -L validate`
+# Each area keeps its tests in its own folder and CMakeLists; every test file
+# is test_<what>.cpp; shared fixtures are in tests/support/.
+#   default suite: `ctest -LE validate`   long physics validations: `ctest -L validate`
+# A validation carries the ctest label `validate` and a GoogleTest suite name
+# starting with Validate, so `--gtest_filter=Validate*` finds it too.
 include(GoogleTest)
 foreach(area engine scene io analysis render app)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
-    add_subdirectory(${area})
-  endif()
+  add_subdirectory(${area})
 endforeach()

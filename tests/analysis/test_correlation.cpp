@@ -8,7 +8,7 @@
 #include "analysis/measure.h"
 #include "analysis/region.h"
 #include "core/error.h"
-#include "synthetic.h"
+#include "tests/support/synthetic_fields.h"
 
 namespace hopperflow::analysis {
 namespace {

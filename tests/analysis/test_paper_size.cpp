@@ -12,8 +12,8 @@
 #include "analysis/results.h"
 #include "core/error.h"
 #include "io/run_reader.h"
-#include "synthetic.h"
-#include "synthetic_run.h"
+#include "tests/support/synthetic_fields.h"
+#include "tests/support/synthetic_run_file.h"
 
 namespace hopperflow::analysis {
 namespace {
@@ -32,7 +32,7 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
 
 // Times are printed, not asserted (speed targets belong to benchmarks, not to
 // tests that fail on a slow machine); memory does not depend on the machine.
-TEST(PaperSize, AnalysisOfAPaperSizeRunStaysUnderTwoGiB) {
+TEST(ValidatePaperSize, AnalysisOfAPaperSizeRunStaysUnderTwoGiB) {
   const char* env = std::getenv("HOPPER_PAPER_SIZE_RUN");
   const fs::path path = env ? fs::path(env) : fs::path("/dev/shm/hopper_paper_size_synthetic.h5");
   if (fs::exists(path)) {  // a file from an older run-file format is rewritten
@@ -72,7 +72,7 @@ TEST(PaperSize, AnalysisOfAPaperSizeRunStaysUnderTwoGiB) {
   EXPECT_LT(peak_mib, 2048.0);
 }
 
-TEST(PaperSize, FftVersusDirectLaggedSums) {
+TEST(ValidatePaperSize, FftVersusDirectLaggedSums) {
   // One quantity of a paper run: 10 000 frames x 144 region boxes, 200 lags, 10 blocks.
   const auto x = fluctuations(testdata::ar1_series(10000, 144, 0.9, 1));
   const auto blocks = time_blocks(x.rows(), 10);

@@ -11,7 +11,7 @@
 #include "app/commands.h"
 #include "core/error.h"
 #include "io/run_reader.h"
-#include "synthetic_run.h"
+#include "tests/support/synthetic_run_file.h"
 
 namespace hopperflow::analysis {
 namespace {

@@ -15,7 +15,7 @@
 #include "io/run_reader.h"
 #include "io/run_writer.h"
 #include "scene/scene_values.h"
-#include "synthetic_run.h"
+#include "tests/support/synthetic_frames.h"
 
 namespace fs = std::filesystem;
 using namespace hopperflow;

@@ -18,7 +18,7 @@
 #include "render/plot/layout.h"
 #include "render/plot/plot_render.h"
 #include "figures_files.h"
-#include "figures_synthetic.h"
+#include "tests/support/synthetic_results.h"
 
 namespace fs = std::filesystem;
 using namespace hopperflow;
