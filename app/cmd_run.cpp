@@ -152,7 +152,7 @@ void run_command(const RunOptions& opt) {
       stats = sim.run(
           [&](const Frame& f) {
             writer.append(f), last = f.diag;
-            if (jam.see(f, progress)) StopSignals::flag() = true;  // the engine stops at its next check (<= 4096 events)
+            if (jam.see(f, progress)) StopSignals::flag() = true;  // the engine stops at its next check (this frame's tick)
           },
           &StopSignals::flag(), [&](const engine::Progress& p) { progress.show(p); });
     } catch (const Error& e) {
