@@ -320,7 +320,7 @@ TEST(Figures, AutocorrelationFiguresCarryTheErrors) {
   for (int n : {4, 5, 6}) {
     for (const auto& s : plan_number(plans, n).figure->panels[0].series) {
       ASSERT_EQ(s.yerr.size(), s.x.size()) << n;
-      for (double e : s.yerr) EXPECT_DOUBLE_EQ(e, 0.01) << n;  // figures_synthetic.h: C_err = 0.01
+      for (double e : s.yerr) EXPECT_DOUBLE_EQ(e, 0.01) << n;  // tests/support/synthetic_results.h: C_err = 0.01
     }
   }
   fs::path dir = fresh_dir("errors");
