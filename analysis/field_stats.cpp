@@ -4,21 +4,7 @@
 
 namespace hopperflow::analysis {
 
-int field_index(Quantity q) {
-  switch (q) {
-    case Quantity::vx:
-      return 1;
-    case Quantity::vy:
-      return 2;
-    case Quantity::sxx:
-      return 4;
-    case Quantity::sxy:
-      return 5;
-    case Quantity::syy:
-      return 7;
-  }
-  return 0;
-}
+int field_index(Quantity q) { return static_cast<int>(field_id(q)); }
 
 FieldAccumulator::FieldAccumulator(const FieldGrid& grid) : grid_(grid), occupied_(grid.size(), 0.0) {
   for (auto& s : sum_) s.assign(grid.size(), 0.0);

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "core/field_grid.h"
+#include "core/fields.h"
 
 namespace hopperflow::io {
 class RunReader;
@@ -62,10 +63,12 @@ struct Fit {
 enum class Quantity { vx, vy, sxx, sxy, syy };
 inline constexpr std::array<Quantity, 5> kQuantities = {Quantity::vx, Quantity::vy, Quantity::sxx, Quantity::sxy,
                                                         Quantity::syy};
-inline constexpr std::string_view name(Quantity q) {
-  constexpr std::string_view n[] = {"vx", "vy", "sxx", "sxy", "syy"};
-  return n[static_cast<int>(q)];
+// The box field (core/fields.h) each quantity is measured on.
+inline constexpr FieldId field_id(Quantity q) {
+  constexpr FieldId f[] = {FieldId::vx, FieldId::vy, FieldId::sxx, FieldId::sxy, FieldId::syy};
+  return f[static_cast<int>(q)];
 }
+inline constexpr std::string_view name(Quantity q) { return field_info(field_id(q)).name; }
 
 // The analysis region as box indices: rows [iy0, iy1] and columns [ix0, ix1]
 // inclusive. A box is in the region when its centre has y in [y0, y1] and the

@@ -1,7 +1,8 @@
 // `hopper reproduce [--openings 4,5,6,7,8] [--seeds 1] [--duration T] [--jobs K] -o DIR`:
 // the paper's sweep of openings. Runs each (opening, seed) with `hopper run`
 // (skipping runs whose complete file exists), up to K at once (one engine
-// per core), then `hopper analyze` and `hopper figures` on all of them.
+// per core), then `hopper analyze` and `hopper figures` on all of them (and
+// with --movies `hopper render` of each and of all side by side).
 // Every step re-invokes this executable, so a step's failure or Ctrl-C is
 // reported by that step itself.
 #include <fmt/core.h>
@@ -37,6 +38,7 @@ struct ReproduceOptions {
   double stop_clogged = 10;  // run.stop_when_clogged for every run (= analyze's --clog-time): a clogged hopper ends its run
   std::string out_dir;
   bool quiet = false;
+  bool movies = false;  // a movie per run and the comparison movie of the sweep
   unsigned jobs = std::max(1u, std::thread::hardware_concurrency());  // runs at once
 };
 
@@ -171,9 +173,24 @@ void reproduce(const ReproduceOptions& opt) {
   if (rc_a == 130) throw ExitCode{130};
   int rc_f = run_self(figures);
   if (rc_f == 130) throw ExitCode{130};
-  fmt::print("hopper reproduce: {} runs in {}; analyze {}, figures {}\n", files.size(), runs.string(),
-             rc_a == 0 ? "ok" : fmt::format("failed ({})", rc_a), rc_f == 0 ? "ok" : fmt::format("failed ({})", rc_f));
-  if (rc_a != 0 || rc_f != 0) throw ExitCode{1};
+  int rc_m = 0;
+  if (opt.movies) {
+    const fs::path movies = fs::path(opt.out_dir) / "movies";
+    fs::create_directories(movies);
+    for (const auto& f : files) {
+      rc_m = std::max(rc_m, run_self({"render", f, "-o", (movies / fs::path(f).stem()).string() + ".mp4", "-q"}));
+      if (rc_m == 130) throw ExitCode{130};
+    }
+    std::vector<std::string> compare{"render"};
+    compare.insert(compare.end(), files.begin(), files.end());
+    compare.insert(compare.end(), {"-o", (movies / "sweep.mp4").string(), "-q"});
+    rc_m = std::max(rc_m, run_self(compare));
+    if (rc_m == 130) throw ExitCode{130};
+  }
+  fmt::print("hopper reproduce: {} runs in {}; analyze {}, figures {}{}\n", files.size(), runs.string(),
+             rc_a == 0 ? "ok" : fmt::format("failed ({})", rc_a), rc_f == 0 ? "ok" : fmt::format("failed ({})", rc_f),
+             !opt.movies ? "" : rc_m == 0 ? ", movies ok" : fmt::format(", movies failed ({})", rc_m));
+  if (rc_a != 0 || rc_f != 0 || rc_m != 0) throw ExitCode{1};
 }
 
 }  // namespace
@@ -192,6 +209,8 @@ void add_reproduce_command(CLI::App& app) {
   cmd->add_option("-j,--jobs", opt->jobs, "Runs at once (default: the number of cores; each run uses one)")
       ->check(CLI::Range(1u, 256u))
       ->capture_default_str();
+  cmd->add_flag("--movies", opt->movies,
+                "Also render movies/<run>.mp4 for every run and movies/sweep.mp4 with the openings side by side");
   cmd->add_flag("-q,--quiet", opt->quiet, "No progress lines from the runs (always quiet with --jobs > 1)");
   cmd->callback([opt] { reproduce(*opt); });
 }

@@ -5,10 +5,10 @@
 // `time` (start of the window), all counts and stresses accumulate over the
 // window.
 #include <cstdint>
-#include <string_view>
 #include <vector>
 
 #include "core/field_grid.h"
+#include "core/fields.h"
 #include "core/vec2.h"
 
 namespace hopperflow {
@@ -34,9 +34,8 @@ struct BoxFields {
   }
 };
 
-// Names of the BoxFields members as stored in /observables/field_<name>.
-inline constexpr std::string_view kFieldNames[] = {"count", "vx",  "vy",  "phi", "sxx",
-                                                   "sxy",   "syx", "syy", "ncoll"};
+// The BoxFields members are the fields of core/fields.h, in its storage order
+// (kFieldNames, FieldId); their names, units and signs are listed there.
 
 // Whole-system diagnostics. Cumulative counters count from t = 0.
 struct Diagnostics {

@@ -53,9 +53,8 @@ class RunReaderImpl {
   }
 
   std::string field_path(std::string_view name) const {
-    for (auto f : kFieldNames)
-      if (f == name) return field_element(name) + "/value";
-    throw Error(fmt::format("{}: '{}' is not a field (fields: count, vx, vy, phi, sxx, sxy, syx, syy, ncoll)", ctx_, name));
+    if (find_field(name)) return field_element(name) + "/value";
+    throw Error(fmt::format("{}: '{}' is not a field (fields: {})", ctx_, name, field_name_list()));
   }
 
   void check_frame(std::int64_t frame) const {

@@ -10,6 +10,6 @@ mkdir -p out/demo
 $H run scenes/demo.toml -o out/demo/run.h5
 $H info out/demo/run.h5
 $H analyze out/demo/run.h5 -o out/demo/tables
-$H render out/demo/run.h5 -o out/demo/flow.mp4 --overlay vy --chains
+$H render out/demo/run.h5 -o out/demo/flow.mp4
 $H figures out/demo/run.h5 -o out/demo/figures
-echo "demo: wrote out/demo/{run.h5,flow.mp4,tables/,figures/}"
+echo "demo: wrote out/demo/{run.h5,flow.mp4,flow.panels.csv,flow.panels.json,tables/,figures/}"

@@ -481,6 +481,28 @@ FigureLayout layout_once(const Figure& fig, const RenderOptions& opt, const Text
 }
 }  // namespace
 
+void translate_layout(FigureLayout& lay, double dx, double dy) {
+  auto rect = [&](Rect& r) { r.x += dx, r.y += dy; };
+  auto text = [&](TextItem& t) {
+    rect(t.box);
+    t.baseline_x += dx, t.baseline_y += dy;
+  };
+  for (auto& p : lay.panels) {
+    rect(p.plot);
+    p.x.p0 += dx, p.x.p1 += dx;
+    p.y.p0 += dy, p.y.p1 += dy;
+    rect(p.colorbar.bar);
+    p.colorbar.axis.p0 += dy, p.colorbar.axis.p1 += dy;
+    rect(p.legend);
+    for (auto& e : p.legend_entries) {
+      rect(e.sample);
+      text(e.label);
+    }
+    for (auto& t : p.texts) text(t);
+  }
+  for (auto& t : lay.texts) text(t);
+}
+
 std::vector<std::pair<std::string, std::string>> overlapping_texts(const FigureLayout& lay) {
   std::vector<const TextItem*> all;
   for (const auto& p : lay.panels) {

@@ -113,6 +113,9 @@ std::pair<double, double> axis_limits(const Axes& ax, bool x_axis);
 // for a diverging map.
 std::vector<double> map_levels(const Map& map);
 
+// Moves every placed element by (dx, dy) px (to draw a figure inside a bigger frame).
+void translate_layout(FigureLayout& lay, double dx, double dy);
+
 // Every pair of texts whose boxes overlap (all texts of the layout: panel by
 // panel, then legend labels, then the figure's own); empty for a good layout.
 std::vector<std::pair<std::string, std::string>> overlapping_texts(const FigureLayout& lay);

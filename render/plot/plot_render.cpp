@@ -415,6 +415,17 @@ void paint_figure(const Figure& fig, const FigureLayout& lay, const RenderOption
   for (const auto& t : lay.texts) paint.text(t);
 }
 
+void draw_figure(Canvas& canvas, const Figure& fig, const FigureLayout& lay, const RenderOptions& options,
+                 const FontMeasure& measure) {
+  GlSurface surface(canvas, measure);
+  paint_figure(fig, lay, options, measure, surface);
+}
+
+void draw_text(Canvas& canvas, const FontMeasure& measure, const TextItem& text) {
+  GlSurface surface(canvas, measure);
+  Painter(surface, measure, RenderOptions{}).text(text);
+}
+
 Image render_figure(const Figure& fig, const RenderOptions& options) {
   FontMeasure measure;
   FigureLayout lay = layout_figure(fig, options, measure);

@@ -8,6 +8,7 @@
 //   render::write_png("figs/fig04.png", img);
 #include <memory>
 
+#include "render/draw.h"
 #include "render/image.h"
 #include "render/plot/figure.h"
 #include "render/plot/layout.h"
@@ -28,6 +29,15 @@ class FontMeasure : public TextMeasure {
 };
 
 class Surface;
+
+// Draws a laid-out figure onto `canvas` without clearing it (what
+// render_figure does in a context of its own): for plot panels inside a
+// bigger frame, e.g. the live panels of a movie (layout moved there with
+// translate_layout).
+void draw_figure(Canvas& canvas, const Figure& fig, const FigureLayout& lay, const RenderOptions& options,
+                 const FontMeasure& measure);
+// One placed rich-text label.
+void draw_text(Canvas& canvas, const FontMeasure& measure, const TextItem& text);
 
 // Lays out and renders `fig`. Throws hopperflow::Error if the figure has
 // nothing to plot or no GL context can be made.

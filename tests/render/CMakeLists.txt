@@ -15,6 +15,7 @@ gtest_discover_tests(test_render DISCOVERY_TIMEOUT 60)
 add_executable(test_render_movie test_movie_run.cpp)
 target_link_libraries(test_render_movie PRIVATE hopperflow::render hopperflow::io hopperflow::scene PkgConfig::FFMPEG
   GTest::gtest_main)
+target_compile_definitions(test_render_movie PRIVATE HOPPER_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
 target_compile_options(test_render_movie PRIVATE -Wno-missing-field-initializers)
 gtest_discover_tests(test_render_movie DISCOVERY_TIMEOUT 60)
 

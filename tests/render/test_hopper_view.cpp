@@ -1,7 +1,8 @@
-// The movie frame on a synthetic hopper: disks land where the world->screen
-// map puts them, with the colormap colour of their value; the overlay tints
-// positive and negative regions differently; chains draw dark segments;
-// the frame keeps the hopper's aspect ratio and stays inside the image.
+// The hopper of a movie frame on a synthetic hopper: disks land where the
+// world->screen map puts them, with the colormap colour of their value (also
+// on a log scale); a field map colours negative and positive boxes with the
+// two ends of a diverging map and never mixes them with disk colours; chains
+// draw dark segments; the hopper keeps its aspect ratio inside its box.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -16,6 +17,14 @@ using namespace hopperflow;
 using namespace hopperflow::render;
 
 namespace {
+// Draws the view filling the whole context.
+Image draw(GlContext& gl, HopperView& view, const HopperFrame& f) {
+  Canvas c(gl);
+  view.place({0, 0}, {static_cast<double>(gl.width()), static_cast<double>(gl.height())});
+  c.clear({1, 1, 1, 1});
+  view.draw(c, f);
+  return c.read();
+}
 SceneDesc small_hopper() {
   SceneDesc s;
   s.width = 10;
@@ -28,12 +37,11 @@ SceneDesc small_hopper() {
 TEST(HopperView, DisksAtTheirPlaceInTheirColour) {
   GlContext gl(640, 480);
   const SceneDesc scene = small_hopper();
-  HopperView view(gl, scene, {.disk_lo = 0, .disk_hi = 10});
+  HopperView view(scene, {.disks = {.colormap = "viridis", .lo = 0, .hi = 10}});
   const std::vector<Vec2> pos = {{2, 3}, {7, 20}, {5, 10}};
   const std::vector<double> radius = {0.5, 0.6, 0.5};
   const std::vector<double> value = {0, 10, 5};
-  Image img;
-  view.render({.time = 12.5, .position = pos, .radius = radius, .disk_value = value}, img);
+  Image img = draw(gl, view, {.time = 12.5, .position = pos, .radius = radius, .disk_value = value});
   // Aspect preserved: 10 x 30 world units -> scale() px per unit both ways.
   const Vec2 a = view.to_screen({0, 0}), b = view.to_screen({10, 30});
   EXPECT_NEAR((b.x - a.x) / (a.y - b.y), 10.0 / 30.0, 1e-9);
@@ -51,6 +59,38 @@ TEST(HopperView, DisksAtTheirPlaceInTheirColour) {
   EXPECT_GT(img.at(static_cast<int>(empty.x), static_cast<int>(empty.y))[0], 200);
 }
 
+TEST(HopperView, LogScaleColoursByDecade) {
+  GlContext gl(320, 480);
+  const SceneDesc scene = small_hopper();
+  HopperView view(scene, {.disks = {.colormap = "viridis", .lo = 1, .hi = 100, .log = true}});
+  const std::vector<Vec2> pos = {{2, 3}, {7, 20}, {5, 10}};
+  const std::vector<double> radius = {0.8, 0.8, 0.8};
+  const std::vector<double> value = {0, 10, 100};  // 0 sits at the bottom of a log scale
+  Image img = draw(gl, view, {.time = 0, .position = pos, .radius = radius, .disk_value = value});
+  const double t[] = {0, 0.5, 1};
+  for (std::size_t i = 0; i < pos.size(); ++i) {
+    const Vec2 p = view.to_screen(pos[i]);
+    const Rgba8 want = colormap("viridis").rgba8(t[i], 0, 1);
+    const Rgba8 got = img.at(static_cast<int>(p.x), static_cast<int>(p.y));
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(got[c], want[c], 2) << "disk " << i << " channel " << c;
+  }
+}
+
+TEST(HopperView, KeepsTheAspectRatioInAnyBox) {
+  const SceneDesc scene = small_hopper();
+  HopperView view(scene, {});
+  for (Vec2 box : {Vec2{1000, 300}, Vec2{100, 900}, Vec2{333, 333}}) {
+    view.place({10, 20}, box);
+    const Vec2 size = view.size(), tl = view.top_left();
+    EXPECT_NEAR(size.y / size.x, 3.0, 1e-9);
+    EXPECT_TRUE(std::abs(size.x - box.x) < 1e-9 || std::abs(size.y - box.y) < 1e-9);  // fills one way
+    EXPECT_GE(tl.x, 10 - 1);
+    EXPECT_GE(tl.y, 20 - 1);
+    EXPECT_LE(tl.x + size.x, 10 + box.x + 1);
+    EXPECT_LE(tl.y + size.y, 20 + box.y + 1);
+  }
+}
+
 TEST(HopperView, FunnelWallsShadeTheSolidBelowThem) {
   // 45-degree funnel in the 10 x 30 box with A = 3: walls from (3.5, 0) up to
   // (0, 3.5) and from (6.5, 0) up to (10, 3.5). Below a wall the solid is a
@@ -58,9 +98,8 @@ TEST(HopperView, FunnelWallsShadeTheSolidBelowThem) {
   GlContext gl(640, 480);
   SceneDesc scene = small_hopper();
   scene.funnel_angle = 45;
-  HopperView view(gl, scene, {.disk_lo = 0, .disk_hi = 10});
-  Image img;
-  view.render({.time = 0}, img);
+  HopperView view(scene, {.disks = {.colormap = "viridis", .lo = 0, .hi = 10}});
+  Image img = draw(gl, view, {.time = 0});
   auto red = [&](Vec2 world) {
     const Vec2 p = view.to_screen(world);
     return static_cast<int>(img.at(static_cast<int>(p.x), static_cast<int>(p.y))[0]);
@@ -73,31 +112,61 @@ TEST(HopperView, FunnelWallsShadeTheSolidBelowThem) {
   EXPECT_NEAR(red({5.0, 0.8}), open, 3);  // over the opening
 }
 
-TEST(HopperView, OverlayTintsBySignAndChainsAreDrawn) {
+TEST(HopperView, FieldMapColoursBySignWithoutDisks) {
   GlContext gl(480, 640);
   const SceneDesc scene = small_hopper();
   const FieldGrid grid = FieldGrid::make(2.0, scene.width, scene.height);
   std::vector<double> field(grid.size());
   for (int iy = 0; iy < grid.ny; ++iy)
-    for (int ix = 0; ix < grid.nx; ++ix) field[grid.index(ix, iy)] = grid.y_center(iy) < 15 ? -1.0 : 1.0;
-  HopperView view(gl, scene,
-                  {.disk_lo = 0, .disk_hi = 1, .overlay = true, .overlay_lo = -1, .overlay_hi = 1, .overlay_alpha = 0.6,
-                   .chains = true, .chain_max_weight = 1});
-  const std::vector<Vec2> pos = {{2, 25}, {8, 25}};
-  const std::vector<double> radius = {0.5, 0.5}, value = {1, 1};
+    for (int ix = 0; ix < grid.nx; ++ix) field[grid.index(ix, iy)] = grid.y_center(iy) < 15 ? -2.0 : 2.0;
+  HopperView map(scene, {.field = FieldDraw::Map, .field_scale = {.colormap = "coolwarm", .lo = -1, .hi = 1}});
+  const std::vector<Vec2> pos = {{2, 5}, {8, 22}};
+  const std::vector<double> radius = {0.8, 0.8}, value = {1, 1};
+  Image img = draw(gl, map, {.time = 1, .position = pos, .radius = radius, .disk_value = value, .grid = &grid,
+                             .field = field});
+  auto at = [&](const HopperView& v, const Image& im, Vec2 w) {
+    const Vec2 p = v.to_screen(w);
+    return im.at(static_cast<int>(p.x), static_cast<int>(p.y));
+  };
+  // Beyond the range: the opaque ends of the diverging map, exactly (no disk
+  // colour, no blending), also where the disks are.
+  const Rgba8 blue = colormap("coolwarm").rgba8(0, 0, 1), red = colormap("coolwarm").rgba8(1, 0, 1);
+  for (Vec2 w : {Vec2{5, 5}, Vec2{2, 5}}) {
+    const Rgba8 p = at(map, img, w);
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(p[c], blue[c], 2) << c;
+  }
+  for (Vec2 w : {Vec2{5, 22}, Vec2{8, 22}}) {
+    const Rgba8 p = at(map, img, w);
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(p[c], red[c], 2) << c;
+  }
+}
+
+TEST(HopperView, ChainsAndIsolinesOverDisks) {
+  GlContext gl(480, 640);
+  const SceneDesc scene = small_hopper();
+  const FieldGrid grid = FieldGrid::make(2.0, scene.width, scene.height);
+  std::vector<double> field(grid.size());
+  for (int iy = 0; iy < grid.ny; ++iy)
+    for (int ix = 0; ix < grid.nx; ++ix) field[grid.index(ix, iy)] = grid.y_center(iy) - 15;
+  HopperView view(scene, {.disks = {.colormap = "viridis", .lo = 0, .hi = 1}, .field = FieldDraw::Isolines,
+                          .field_scale = {.colormap = "coolwarm", .lo = -10, .hi = 10},
+                          .field_levels = {-5, 0, 5}, .chains = true, .chain_max_weight = 1});
+  const std::vector<Vec2> pos = {{2, 25}, {8, 25}, {5, 10}};
+  const std::vector<double> radius = {0.5, 0.5, 0.5}, value = {1, 1, 0};
   const std::vector<ChainLink> links = {{0, 1, 1.0}};
-  Image img;
-  view.render({.time = 1, .position = pos, .radius = radius, .disk_value = value, .grid = &grid, .field = field,
-               .chains = links},
-              img);
-  const Vec2 low = view.to_screen({5, 5}), high = view.to_screen({5, 22});
-  const Rgba8 pl = img.at(static_cast<int>(low.x), static_cast<int>(low.y));
-  const Rgba8 ph = img.at(static_cast<int>(high.x), static_cast<int>(high.y));
-  EXPECT_GT(pl[2], pl[0] + 30);  // negative: blue
-  EXPECT_GT(ph[0], ph[2] + 30);  // positive: red
-  const Vec2 mid = view.to_screen({5, 25});  // on the chain segment between the two disks
-  const Rgba8 pm = img.at(static_cast<int>(mid.x), static_cast<int>(mid.y));
+  Image img = draw(gl, view, {.time = 1, .position = pos, .radius = radius, .disk_value = value, .grid = &grid,
+                              .field = field, .chains = links});
+  auto at = [&](Vec2 w) {
+    const Vec2 p = view.to_screen(w);
+    return img.at(static_cast<int>(p.x), static_cast<int>(p.y));
+  };
+  const Rgba8 pm = at({5, 25});  // on the chain segment between the two disks
   EXPECT_LT(pm[0] + pm[1] + pm[2], 150);
+  const Rgba8 zero = at({7, 15});  // on the zero isoline: black
+  EXPECT_LT(zero[0] + zero[1] + zero[2], 120);
+  const Rgba8 off = at({7, 12.5});  // between isolines: the light interior, untinted
+  EXPECT_GT(off[0], 200);
+  EXPECT_NEAR(off[0], off[2], 3);
 }
 
 // A periodic box: a disk across the left edge shows its cut-off part at the
@@ -107,12 +176,16 @@ TEST(HopperView, PeriodicImagesWrapAndAreClipped) {
   GlContext gl(480, 640);
   SceneDesc scene = small_hopper();
   scene.periodic_x = true;
-  HopperView view(gl, scene, {.disk_lo = 0, .disk_hi = 1, .chains = true, .chain_max_weight = 1});
+  HopperView view(scene, {.disks = {.colormap = "viridis", .lo = 0, .hi = 1}, .chains = true, .chain_max_weight = 1});
   const std::vector<Vec2> pos = {{0.2, 20}, {9.6, 20}, {0.2, 10}};
   const std::vector<double> radius = {0.6, 0.5, 0.6}, value = {1, 1, 1};
   const std::vector<ChainLink> links = {{0, 1, 1.0}};
-  Image img;
-  view.render({.time = 1, .position = pos, .radius = radius, .disk_value = value, .chains = links}, img);
+  // A margin round the box, so that "outside" is on the image.
+  Canvas c(gl);
+  view.place({40, 40}, {400, 560});
+  c.clear({1, 1, 1, 1});
+  view.draw(c, {.time = 1, .position = pos, .radius = radius, .disk_value = value, .chains = links});
+  Image img = c.read();
   auto at = [&](Vec2 w) {
     const Vec2 p = view.to_screen(w);
     return img.at(static_cast<int>(p.x), static_cast<int>(p.y));
@@ -127,17 +200,18 @@ TEST(HopperView, PeriodicImagesWrapAndAreClipped) {
 }
 
 TEST(HopperView, BadStylesAreClearErrors) {
-  GlContext gl(64, 64);
   const SceneDesc scene = small_hopper();
-  EXPECT_THROW(HopperView(gl, scene, {.disk_colormap = "jet"}), Error);
-  EXPECT_THROW(HopperView(gl, scene, {.disk_lo = 2, .disk_hi = 2}), Error);
+  EXPECT_THROW(HopperView(scene, {.disks = {.colormap = "jet"}}), Error);
+  EXPECT_THROW(HopperView(scene, {.disks = {.colormap = "viridis", .lo = 2, .hi = 2}}), Error);
+  EXPECT_THROW(HopperView(scene, {.disks = {.colormap = "viridis", .lo = 0, .hi = 2, .log = true}}), Error);
 }
 
-// A small golden frame (disks, overlay, chains, colorbars, text), compared with
-// a tolerance. Regenerate after an intended change with HOPPER_UPDATE_GOLDEN=1
-// and look at tests/render/golden/hopper_frame.png.
+// A small golden hopper (disks, isolines, chains), compared with a
+// tolerance. Regenerate after an intended change with HOPPER_UPDATE_GOLDEN=1
+// (the test then writes the file and skips its comparison) and look at
+// tests/render/golden/hopper_frame.png.
 TEST(HopperView, GoldenFrame) {
-  GlContext gl(320, 240);
+  GlContext gl(160, 240);
   const SceneDesc scene = small_hopper();
   const FieldGrid grid = FieldGrid::make(2.0, scene.width, scene.height);
   std::vector<double> field(grid.size());
@@ -149,16 +223,14 @@ TEST(HopperView, GoldenFrame) {
   for (int i = 0; i < 120; ++i) {
     pos.push_back({0.6 + 1.1 * (i % 9) + 0.55 * ((i / 9) % 2), 0.6 + 0.95 * (i / 9)});
     radius.push_back(i % 3 ? 0.5 : 0.6);
-    value.push_back((i * 37) % 50);
+    value.push_back(1 + (i * 37) % 50);
   }
   const std::vector<ChainLink> links = {{10, 11, 1}, {11, 21, 3}, {21, 30, 5}, {60, 61, 2}};
-  HopperView view(gl, scene,
-                  {.title = "golden", .disk_lo = 0, .disk_hi = 50, .overlay = true, .overlay_lo = -1, .overlay_hi = 1,
-                   .overlay_label = "v_y", .chains = true, .chain_max_weight = 5});
-  Image img;
-  view.render({.time = 42.25, .position = pos, .radius = radius, .disk_value = value, .grid = &grid, .field = field,
-               .chains = links},
-              img);
+  HopperView view(scene, {.disks = {.colormap = "viridis", .lo = 1, .hi = 50, .log = true},
+                          .field = FieldDraw::Isolines, .field_scale = {.colormap = "coolwarm", .lo = -1, .hi = 1},
+                          .field_levels = {-0.5, 0, 0.5}, .chains = true, .chain_max_weight = 5});
+  Image img = draw(gl, view, {.time = 42.25, .position = pos, .radius = radius, .disk_value = value, .grid = &grid,
+                              .field = field, .chains = links});
   const auto golden = std::filesystem::path(HOPPER_GOLDEN_DIR) / "hopper_frame.png";
   if (const char* up = std::getenv("HOPPER_UPDATE_GOLDEN"); up && std::string(up) == "1") {
     write_png(golden, img);
