@@ -89,4 +89,14 @@ SpatialCorrelation measure_spatial(Quantity q, Axis axis, const std::vector<Eige
   return sc;
 }
 
+Value block_value(double full, const std::vector<double>& per_block) {
+  double m = 0;
+  for (double v : per_block) m += v;
+  m /= per_block.size();
+  double s2 = 0;
+  for (double v : per_block) s2 += (v - m) * (v - m);
+  const double n = static_cast<double>(per_block.size());
+  return {full, n > 1 ? std::sqrt(s2 / (n - 1) / n) : kNaN, {}};
+}
+
 }  // namespace hopperflow::analysis

@@ -27,4 +27,7 @@ SpatialCorrelation measure_spatial(Quantity q, Axis axis, const std::vector<Eige
                                    int rows, double box, double beta, const std::vector<std::vector<int>>& samples,
                                    SpatialNorm norm = SpatialNorm::start_box);
 
+// A whole-run value with the standard error of its per-block values (v_flow, flux).
+Value block_value(double full, const std::vector<double>& per_block);
+
 }  // namespace hopperflow::analysis

@@ -62,16 +62,6 @@ StreamedFields stream_fields(const io::RunReader& run, const Region& region, std
   return out;
 }
 
-Value block_value(double full, const std::vector<double>& per_block) {
-  double m = 0;
-  for (double v : per_block) m += v;
-  m /= per_block.size();
-  double s2 = 0;
-  for (double v : per_block) s2 += (v - m) * (v - m);
-  const double n = static_cast<double>(per_block.size());
-  return {full, n > 1 ? std::sqrt(s2 / (n - 1) / n) : kNaN, {}};
-}
-
 ChainStats chain_stats(const io::RunReader& run, std::int64_t f0, const AnalysisOptions& opt) {
   const auto& traj = run.trajectory_frames();
   const auto stress = run.read_system_stress();

@@ -103,15 +103,7 @@ LiveState LiveAnalysis::compute(std::int64_t used) const {
   const Eigen::MatrixXd& vy = series_q_[0];
   std::vector<double> v_blocks;
   for (auto [b, e] : blocks) v_blocks.push_back(-vy.middleRows(b, e - b).mean());
-  auto block_value = [](double full, const std::vector<double>& per_block) {
-    double m = 0;
-    for (double v : per_block) m += v;
-    m /= per_block.size();
-    double s2 = 0;
-    for (double v : per_block) s2 += (v - m) * (v - m);
-    const double n = static_cast<double>(per_block.size());
-    return analysis::Value{full, n > 1 ? std::sqrt(s2 / (n - 1) / n) : analysis::kNaN, {}};
-  };
+  using analysis::block_value;
   s.v_flow = block_value(-vy.topRows(used).mean(), v_blocks);
   auto exits_before = [&](std::int64_t u) { return f0_ + u > 0 ? exits_[f0_ + u - 1] : 0.0; };
   std::vector<double> flux_blocks;

@@ -12,6 +12,7 @@
 #include "core/error.h"
 #include "render/colormap.h"
 #include "render/hopper_view.h"
+#include "test_util.h"
 
 using namespace hopperflow;
 using namespace hopperflow::render;
@@ -240,17 +241,7 @@ TEST(HopperView, GoldenFrame) {
   const Image want = read_png(golden).image;
   ASSERT_EQ(want.width, img.width);
   ASSERT_EQ(want.height, img.height);
-  double sum = 0;
-  std::size_t off = 0;
-  for (std::size_t i = 0; i < img.pixels.size(); i += 4) {
-    int worst = 0;
-    for (int c = 0; c < 4; ++c) {
-      const int d = std::abs(int(img.pixels[i + c]) - int(want.pixels[i + c]));
-      sum += d;
-      worst = std::max(worst, d);
-    }
-    off += worst > 48;
-  }
-  EXPECT_LT(sum / img.pixels.size(), 1.0);                       // mean |difference| per channel
-  EXPECT_LT(static_cast<double>(off) / (img.pixels.size() / 4), 0.005);  // pixels clearly different
+  const auto diff = hopperflow::testing::golden_difference(img, want);
+  EXPECT_LT(diff.mean, 1.0);             // mean |difference| per channel
+  EXPECT_LT(diff.off_fraction, 0.005);   // pixels clearly different
 }

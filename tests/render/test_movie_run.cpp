@@ -306,19 +306,9 @@ TEST(MovieRun, GoldenDashboardFrames) {
     const Image want = read_png(golden).image;
     ASSERT_EQ(want.width, img.width);
     ASSERT_EQ(want.height, img.height);
-    double sum = 0;
-    std::size_t off = 0;
-    for (std::size_t i = 0; i < img.pixels.size(); i += 4) {
-      int worst = 0;
-      for (int c = 0; c < 3; ++c) {
-        const int d = std::abs(int(img.pixels[i + c]) - int(want.pixels[i + c]));
-        sum += d;
-        worst = std::max(worst, d);
-      }
-      off += worst > 48;
-    }
-    EXPECT_LT(sum / (3 * img.pixels.size() / 4), 1.0) << name;
-    EXPECT_LT(static_cast<double>(off) / (img.pixels.size() / 4), 0.005) << name;
+    const auto diff = hopperflow::testing::golden_difference(img, want);
+    EXPECT_LT(diff.mean, 1.0) << name;
+    EXPECT_LT(diff.off_fraction, 0.005) << name;
   }
   if (const char* up = std::getenv("HOPPER_UPDATE_GOLDEN"); up && std::string(up) == "1")
     GTEST_SKIP() << "wrote the golden dashboards; nothing compared";

@@ -2,6 +2,8 @@
 // Small functions shared by the renderer tests.
 #include <unistd.h>
 
+#include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <vector>
@@ -24,6 +26,28 @@ inline std::filesystem::path temp_dir(const std::string& tag) {
   if (!std::filesystem::exists(d)) removers.push_back(std::make_unique<Remover>(Remover{d}));
   std::filesystem::create_directories(d);
   return d;
+}
+
+// How far an image is from its golden copy: mean |difference| per colour
+// channel and the fraction of pixels off by more than 48 in some channel.
+struct GoldenDifference {
+  double mean = 0, off_fraction = 0;
+};
+template <class Image>
+GoldenDifference golden_difference(const Image& img, const Image& want) {
+  double sum = 0;
+  std::size_t off = 0;
+  for (std::size_t i = 0; i < img.pixels.size(); i += 4) {
+    int worst = 0;
+    for (int c = 0; c < 3; ++c) {
+      const int d = std::abs(int(img.pixels[i + c]) - int(want.pixels[i + c]));
+      sum += d;
+      worst = std::max(worst, d);
+    }
+    off += worst > 48;
+  }
+  const double pixels = static_cast<double>(img.pixels.size() / 4);
+  return {sum / (3 * pixels), static_cast<double>(off) / pixels};
 }
 
 }  // namespace hopperflow::testing
