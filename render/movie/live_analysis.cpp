@@ -22,9 +22,11 @@ LiveAnalysis::LiveAnalysis(const io::RunReader& run, const analysis::AnalysisOpt
   t_discard_ = opt.discard.value_or(scene.discard);
   f0_ = std::lower_bound(times.begin(), times.begin() + n, t_discard_ - 1e-6 * tau_) - times.begin();
   total_ = std::max<std::int64_t>(0, n - f0_);
-  region_ = analysis::make_region(run.grid(), opt.region_y0.value_or(scene.region_y0),
-                                  opt.region_y1.value_or(scene.region_y1), opt.wall_margin.value_or(scene.wall_margin),
-                                  run.path().string());
+  // The region exactly as analyze_run chooses it.
+  double y0 = opt.region_y0.value_or(scene.region_y0), y1 = opt.region_y1.value_or(scene.region_y1);
+  if (opt.region_from_top0 && opt.region_from_top1)
+    y0 = scene.height - *opt.region_from_top1, y1 = scene.height - *opt.region_from_top0;
+  region_ = analysis::make_region(run.grid(), y0, y1, opt.wall_margin.value_or(scene.wall_margin), run.path().string());
   const FieldGrid& grid = run.grid();
   const std::size_t cells = grid.size();
   // v_y over the whole run (the flow-speed series starts at t = 0), the others after the discard.
@@ -118,7 +120,7 @@ LiveState LiveAnalysis::compute(std::int64_t used) const {
     } else {
       const auto gram = analysis::block_gram(X, blocks);
       auto sc = analysis::measure_spatial(kLive[q], analysis::Axis::y, gram, region_.columns(), region_.rows(),
-                                          run_.grid().box, opt_.beta, samples);
+                                          run_.grid().box, opt_.beta, samples, opt_.spatial_norm);
       (kLive[q] == Quantity::vy ? s.vy : s.syy) = std::move(sc);
     }
   }
