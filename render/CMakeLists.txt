@@ -9,8 +9,8 @@
 #                            (run files -> movies and figures), linking render_base, io and analysis
 # A new source file is added to its list here.
 add_library(hopperflow_render_base STATIC
-  colormap.cpp colormap_tables.cpp contour.cpp draw.cpp gl_context.cpp hopper_view.cpp image.cpp text.cpp
-  video_encoder.cpp)
+  color_scale.cpp colormap.cpp colormap_tables.cpp contour.cpp draw.cpp gl_context.cpp hopper_view.cpp image.cpp
+  text.cpp video_encoder.cpp)
 add_library(hopperflow::render_base ALIAS hopperflow_render_base)
 target_link_libraries(hopperflow_render_base
   PUBLIC hopperflow::core fmt::fmt
@@ -24,7 +24,8 @@ add_library(hopperflow_render STATIC
   plot/figure.cpp plot/figure_file.cpp plot/layout.cpp plot/plot_csv.cpp plot/plot_render.cpp plot/rich_text.cpp
   plot/ticks.cpp
   figures/curves.cpp figures/figures.cpp figures/maps.cpp figures/sweep.cpp
-  movie/movie.cpp)
+  movie/comparison.cpp movie/dashboard.cpp movie/dashboard_layout.cpp movie/live_analysis.cpp movie/movie.cpp
+  movie/movie_data.cpp movie/panel_table.cpp movie/run_colors.cpp)
 target_link_libraries(hopperflow_render PUBLIC hopperflow_render_base hopperflow::io hopperflow::analysis
   PRIVATE PkgConfig::OSMESA PkgConfig::FFMPEG PNG::PNG Freetype::Freetype PkgConfig::CAIRO)
 add_library(hopperflow::render ALIAS hopperflow_render)

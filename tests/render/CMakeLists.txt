@@ -12,7 +12,7 @@ target_compile_options(test_render PRIVATE -Wno-missing-field-initializers)
 gtest_discover_tests(test_render DISCOVERY_TIMEOUT 60)
 
 # test_render_movie: `hopper render` end to end on synthetic run files (needs io + scene).
-add_executable(test_render_movie test_movie_run.cpp)
+add_executable(test_render_movie test_movie_run.cpp test_dashboard_layout.cpp)
 target_link_libraries(test_render_movie PRIVATE hopperflow::render hopperflow::io hopperflow::scene PkgConfig::FFMPEG
   GTest::gtest_main)
 target_compile_definitions(test_render_movie PRIVATE HOPPER_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
