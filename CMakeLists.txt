@@ -36,6 +36,7 @@ pkg_check_modules(EGL IMPORTED_TARGET egl)
 pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavcodec libavformat libswscale libavutil)
 # Vector figures (hopper figures --format pdf); Debian's libcairo2-dev.
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-ft cairo-pdf)
+set(HOPPER_GIT_COMMIT "" CACHE STRING "Commit to record when building outside a git checkout (default: .git_archival.txt, else unknown)")
 if(BUILD_TESTING)
   find_package(GTest REQUIRED)
   find_package(benchmark REQUIRED)

@@ -6,11 +6,11 @@ add_library(hopperflow_app STATIC
   cmd_render.cpp cmd_figures.cpp cmd_reproduce.cpp cmd_export.cpp)
 add_library(hopperflow::app ALIAS hopperflow_app)
 target_link_libraries(hopperflow_app PUBLIC hopperflow::core CLI11::CLI11
-  PRIVATE hopperflow::engine hopperflow::scene hopperflow::io hopperflow::analysis hopperflow::render
+  PRIVATE hopperflow::engine hopperflow::scene hopperflow::io hopperflow::analysis hopperflow::render hopperflow::build_info
   fmt::fmt nlohmann_json::nlohmann_json Threads::Threads)
 
 add_executable(hopper main.cpp)
-target_link_libraries(hopper PRIVATE hopperflow::app fmt::fmt)
+target_link_libraries(hopper PRIVATE hopperflow::app hopperflow::build_info fmt::fmt)
 
 # hopper.1 from `hopper --help` when help2man is installed (optional: a failure only warns).
 find_program(HELP2MAN_EXECUTABLE help2man)

@@ -7,11 +7,25 @@
 #include <optional>
 
 #include "app/commands.h"
+#include "core/build_info.h"
 #include "core/error.h"
 #include "io/run_reader.h"
 #include "scene/scene_values.h"
 
 namespace hopperflow::app {
+
+std::string version_text() {
+  const BuildInfo& b = build_info();
+  return fmt::format("hopperflow {}\ncommit {}{}\nbuild {}", b.version, b.commit, b.dirty ? " (dirty: uncommitted changes)" : "",
+                     b.flags);
+}
+
+nlohmann::json build_info_json() {
+  const BuildInfo& b = build_info();
+  return {{"version", version_with_commit(b)}, {"commit", b.commit}, {"dirty", b.dirty}, {"build_flags", b.flags}};
+}
+
+
 namespace {
 
 // Mean v_y over the analysis region (boxes whose centres have y in
@@ -99,6 +113,11 @@ nlohmann::json info_json(const io::RunReader& run) {
   j["mean_vy"] = flow.mean_vy ? nlohmann::json(*flow.mean_vy) : nlohmann::json(nullptr);
   j["mean_vy_frames"] = flow.frames;
   j["mean_vy_over"] = flow.after_discard ? "frames after discard" : "all frames (run shorter than discard)";
+  // Who wrote the file, and which hopper reads it: runs compare bit for bit
+  // only between the same commit and flags.
+  const io::Creator& c = run.creator();
+  j["creator"] = {{"version", c.version}, {"commit", c.commit}, {"dirty", c.dirty}, {"build_flags", c.build_flags}};
+  j["reader"] = build_info_json();
   return j;
 }
 
@@ -135,6 +154,9 @@ void print_text(const nlohmann::json& j) {
                                     : fmt::format("mean v_y = {:.4f}", j["mean_vy"].get<double>()),
              region[0].get<double>(), region[1].get<double>(),
              num("analysis.wall_margin"), j["mean_vy_frames"].get<std::int64_t>(), j["mean_vy_over"].get<std::string>());
+  const auto& c = j["creator"];
+  fmt::print("  written by hopperflow {}{}\n", c["version"].get<std::string>(),
+             c["commit"].get<std::string>().empty() ? " (no commit recorded)" : "");
   fmt::print("  speed      {:.2f} M events/s ({:.2f} M collisions/s) over {:.1f} s wall time\n",
              j["events_per_second"].get<double>() / 1e6, j["collisions_per_second"].get<double>() / 1e6,
              j["wall_seconds"].get<double>());

@@ -3,6 +3,8 @@
 // callback on the CLI11 app. Callbacks report failure by throwing
 // hopperflow::Error (or ExitCode); only main() turns that into an exit status.
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <string>
 
 namespace hopperflow::app {
 
@@ -20,6 +22,11 @@ struct ExitStatus {
 struct ExitCode {
   int code;
 };
+
+// This binary's provenance: "hopperflow 0.1.0+g<commit> ..." for --version,
+// and {version, commit, dirty, build_flags} for --json outputs (app/main.cpp).
+std::string version_text();
+nlohmann::json build_info_json();
 
 void add_run_command(CLI::App& app);        // app/cmd_run.cpp
 void add_info_command(CLI::App& app);       // app/cmd_info.cpp

@@ -9,7 +9,9 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "core/build_info.h"
 #include "core/error.h"
+
 
 namespace {
 
@@ -53,7 +55,7 @@ int usage_error(CLI::App& app, const std::string& command, const std::string& fi
 int main(int argc, char** argv) {
   CLI::App app{"hopper: event-driven simulation, analysis and rendering of dense granular hopper flow"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "hopperflow 0.1.0");
+  app.set_version_flag("--version", hopperflow::app::version_text());
   app.footer(
       "Exit status: 0 success, 1 runtime error (bad input file, scene or I/O), 2 usage error, 70 internal error, "
       "130 interrupted (SIGINT/SIGTERM).");

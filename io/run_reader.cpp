@@ -32,6 +32,7 @@ class RunReaderImpl {
   Handle file_;
   SceneDesc scene_;
   RunStatus status_;
+  Creator creator_;
   FieldGrid grid_;
   std::int64_t frames_ = 0, n_ = 0;
   int version_ = layout::kFormatVersion;
@@ -119,6 +120,16 @@ class RunReaderImpl {
     auto version = h5::read_attr_ints(h5md.get(), "version", ctx_ + ": /h5md");
     if (version.size() != 2 || version[0] != 1)
       throw Error(fmt::format("{}: unsupported H5MD version (need 1.x)", ctx_));
+    if (h5::exists(h5md.get(), "creator")) {
+      Handle creator(H5Gopen2(h5md.get(), "creator", H5P_DEFAULT));
+      const std::string cctx = ctx_ + ": /h5md/creator";
+      if (h5::has_attr(creator.get(), "version")) creator_.version = h5::read_attr_string(creator.get(), "version", cctx);
+      // Written since provenance was recorded; older files have the version only.
+      if (h5::has_attr(creator.get(), "commit")) creator_.commit = h5::read_attr_string(creator.get(), "commit", cctx);
+      if (h5::has_attr(creator.get(), "dirty")) creator_.dirty = h5::read_attr_int(creator.get(), "dirty", cctx) != 0;
+      if (h5::has_attr(creator.get(), "build_flags"))
+        creator_.build_flags = h5::read_attr_string(creator.get(), "build_flags", cctx);
+    }
     if (!h5::exists(f, layout::kStatus))
       throw Error(fmt::format("{}: not a hopperflow run file (no {})", ctx_, layout::kStatus));
     Handle st(H5Gopen2(f, layout::kStatus, H5P_DEFAULT));
@@ -268,6 +279,7 @@ RunReader::RunReader(RunReader&&) noexcept = default;
 const fs::path& RunReader::path() const { return impl_->path_; }
 const SceneDesc& RunReader::scene() const { return impl_->scene_; }
 const RunStatus& RunReader::status() const { return impl_->status_; }
+const Creator& RunReader::creator() const { return impl_->creator_; }
 const FieldGrid& RunReader::grid() const { return impl_->grid_; }
 std::int64_t RunReader::frame_count() const { return impl_->frames_; }
 std::int64_t RunReader::particle_count() const { return impl_->n_; }

@@ -23,6 +23,13 @@ namespace hopperflow::io {
 
 class RunReaderImpl;
 
+// The program that wrote the file (/h5md/creator): version "0.1.0+g<commit>",
+// commit and build flags (empty in files written before they were recorded).
+struct Creator {
+  std::string version, commit, build_flags;
+  bool dirty = false;
+};
+
 class RunReader {
  public:
   explicit RunReader(const std::filesystem::path& path);
@@ -32,6 +39,7 @@ class RunReader {
   const std::filesystem::path& path() const;
   const SceneDesc& scene() const;      // re-parsed from the stored TOML text
   const RunStatus& status() const;     // complete flag, frames, events, ...
+  const Creator& creator() const;      // which hopper (commit, flags) wrote it
   const FieldGrid& grid() const;
   int format_version() const;          // layout version (io/RUNFILE.md); older ones are read too
   // HDF5 path of box field `name`'s value dataset [frames][ny][nx] in this file.

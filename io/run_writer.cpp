@@ -7,6 +7,7 @@
 #include <cstring>
 #include <system_error>
 
+#include "core/build_info.h"
 #include "core/error.h"
 #include "io/h5.h"
 #include "io/layout.h"
@@ -209,7 +210,13 @@ class RunWriterImpl {
       if (!author_.email.empty()) h5::write_attr(author.get(), "email", std::string_view(author_.email), ctx_);
       Handle creator = h5::create_group(h5md.get(), "creator", ctx_);
       h5::write_attr(creator.get(), "name", std::string_view("hopperflow"), ctx_);
-      h5::write_attr(creator.get(), "version", std::string_view("0.1.0"), ctx_);
+      const BuildInfo& build = build_info();
+      const std::string version = version_with_commit(build);
+      h5::write_attr(creator.get(), "version", std::string_view(version), ctx_);
+      // Trajectories change at round-off with the engine: the exact sources and flags.
+      h5::write_attr(creator.get(), "commit", build.commit, ctx_);
+      h5::write_attr(creator.get(), "dirty", build.dirty ? 1 : 0, ctx_);
+      h5::write_attr(creator.get(), "build_flags", build.flags, ctx_);
       Handle modules = h5::create_group(h5md.get(), "modules", ctx_);
       Handle units = h5::create_group(modules.get(), "units", ctx_);
       h5::write_attr(units.get(), "version", std::vector<int>{1, 0}, ctx_);

@@ -12,3 +12,5 @@ if(NOT HOPPERFLOW_PYTHON)
 endif()
 add_test(NAME cli_conventions COMMAND ${HOPPERFLOW_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_conventions.py)
 set_tests_properties(cli_conventions PROPERTIES ENVIRONMENT "HOPPER=$<TARGET_FILE:hopper>" TIMEOUT 300)
+
+add_test(NAME build_info_sources COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/build_info_sources.sh ${PROJECT_SOURCE_DIR})

@@ -77,6 +77,24 @@ class Cli : public ::testing::Test {
   fs::path dir_;
 };
 
+// The run file, `info --json` and `--version` name the commit and build flags of the hopper.
+TEST_F(Cli, RunFileAndVersionCarryTheCommit) {
+  fs::path scene = write_scene("tiny.toml", tiny_scene(0.5));
+  fs::path out = dir_ / "run.h5";
+  ASSERT_EQ(sh(fmt::format("run {} -o {} --quiet", scene.string(), out.string())).status, 0);
+  Result info = sh(fmt::format("info {} --json", out.string()));
+  ASSERT_EQ(info.status, 0) << info.output;
+  const auto j = nlohmann::json::parse(info.output);
+  const std::string commit = j["creator"]["commit"].get<std::string>();
+  EXPECT_TRUE(commit == "unknown" || (commit.size() == 40 && commit.find_first_not_of("0123456789abcdef") == std::string::npos))
+      << commit;
+  EXPECT_EQ(j["creator"], j["reader"]);  // written and read by this very binary
+  EXPECT_NE(j["creator"]["build_flags"].get<std::string>().find("-ffp-contract=off"), std::string::npos);
+  EXPECT_EQ(io::RunReader(out).creator().commit, commit);
+  Result version = sh("--version");
+  EXPECT_EQ(version.output.rfind("hopperflow 0.1.0\ncommit " + commit, 0), 0u) << version.output;
+}
+
 TEST_F(Cli, RunThenInfoAgree) {
   fs::path scene = write_scene("tiny.toml", tiny_scene(5.0));
   fs::path out = dir_ / "runs" / "tiny.h5";  // the directory is created
