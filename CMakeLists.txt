@@ -43,8 +43,9 @@ if(BUILD_TESTING)
 endif()
 
 # Layering (enforced by the link graph):
-#   core  <- engine            (engine knows nothing of HDF5, GL or analysis)
-#   core  <- scene (toml++)    (scene text -> SceneDesc)
+#   core  <- scene_check       (the bounds of a valid scene; core + fmt only)
+#   core, scene_check <- engine (engine knows nothing of HDF5, GL or analysis)
+#   core, scene_check <- scene (toml++)  (scene text -> SceneDesc)
 #   core, scene <- io (HDF5)   (H5MD run files)
 #   core, io <- analysis       (never engine)
 #   core, io, analysis <- render (OSMesa, FFmpeg, libpng, FreeType, cairo)

@@ -157,7 +157,8 @@ void reproduce(const ReproduceOptions& opt) {
         fmt::print(stderr, "hopper reproduce: {} is complete, skipping\n", out.string());
         continue;
       }
-      std::vector<std::string> args{"run", opt.scene, "-o", out.string()};
+      // Not complete for this scene: an interrupted .part or another scene's run is redone.
+      std::vector<std::string> args{"run", opt.scene, "-o", out.string(), "--force"};
       for (const auto& s : sets) args.insert(args.end(), {"--set", s});
       // Progress lines of runs side by side would overwrite each other.
       if (opt.quiet || opt.jobs > 1) args.push_back("--quiet");

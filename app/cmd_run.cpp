@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <csignal>
 #include <cstdint>
 #include <filesystem>
 
@@ -15,6 +16,7 @@
 #include "core/error.h"
 #include "engine/simulation.h"
 #include "io/run_writer.h"
+#include "scene/scene_check.h"
 #include "scene/scene_parser.h"
 
 namespace hopperflow::app {
@@ -114,7 +116,7 @@ struct RunOptions {
   std::string scene_path, output;
   std::vector<std::string> sets;
   std::string author;  // "Name <email>"; empty: HOPPERFLOW_AUTHOR or unknown
-  bool quiet = false, json = false;
+  bool quiet = false, json = false, force = false, ignore_memory = false;
 };
 
 void run_command(const RunOptions& opt) {
@@ -131,6 +133,15 @@ void run_command(const RunOptions& opt) {
                scene.restitution < 1 ? fmt::format("collisions.restitution = {}", scene.restitution)
                                      : fmt::format("collisions.wall_normal = {}", scene.wall_normal));
   std::filesystem::path out(opt.output);
+  if (!opt.ignore_memory) {
+    try {
+      scene::check_memory(scene, scene::machine_memory());
+    } catch (const Error& e) {
+      throw Error(fmt::format("{}: {} (--ignore-memory runs it anyway)", opt.scene_path, e.what()));
+    }
+  }
+  // A file-size limit (ulimit -f) then fails a write with a message instead of killing the run.
+  std::signal(SIGXFSZ, SIG_IGN);
   // The engine's own checks (disks that do not fit, a periodic box too narrow
   // for its cell grid) are scene errors too: say which file they come from.
   engine::Simulation sim = [&] {
@@ -140,7 +151,8 @@ void run_command(const RunOptions& opt) {
       throw Error(fmt::format("{}: {}", opt.scene_path, e.what()));
     }
   }();
-  io::RunWriter writer(out, scene, sim.radius(), sim.species(), author);  // fails here, before simulating, if unwritable
+  // Fails here, before simulating, if unwritable or claimed by another run.
+  io::RunWriter writer(out, scene, sim.radius(), sim.species(), opt.force, author);
 
   Diagnostics last;
   ProgressLine progress(opt.quiet);
@@ -241,6 +253,8 @@ void add_run_command(CLI::App& app) {
           "\"NAME <EMAIL>\""));
   cmd->add_flag("-q,--quiet", opt->quiet, "No progress line and no summary");
   cmd->add_flag("--json", opt->json, "Print the summary as JSON on stdout (progress stays on stderr)");
+  cmd->add_flag("--force", opt->force, "Replace an existing run file (or an interrupted run's .part); never any other file");
+  cmd->add_flag("--ignore-memory", opt->ignore_memory, "Run a scene whose memory estimate exceeds this machine's memory");
   cmd->callback([opt] { run_command(*opt); });
 }
 

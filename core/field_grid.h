@@ -5,8 +5,12 @@
 // is what densities and stresses are normalised by. Field arrays are stored
 // row-major as [iy][ix] (iy = 0 at the base).
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <cstddef>
+#include <string>
+
+#include "core/error.h"
 
 namespace hopperflow {
 
@@ -20,9 +24,18 @@ struct FieldGrid {
     g.box = box;
     g.width = width;
     g.height = height;
-    g.nx = std::max(1, static_cast<int>(std::ceil(width / box - 1e-9)));
-    g.ny = std::max(1, static_cast<int>(std::ceil(height / box - 1e-9)));
+    g.nx = boxes_along(width, box);
+    g.ny = boxes_along(height, box);
     return g;
+  }
+  // ceil(length / box), at least 1; a count beyond int (or a box that is not
+  // a positive finite number) is an error, never a wrapped conversion.
+  static int boxes_along(double length, double box) {
+    const double n = std::ceil(length / box - 1e-9);
+    if (!(box > 0) || !std::isfinite(n) || n > INT_MAX)
+      throw Error("fields.box = " + std::to_string(box) + " makes too many coarse-graining boxes along a side of " +
+                  std::to_string(length));
+    return std::max(1, static_cast<int>(n));
   }
   std::size_t size() const { return static_cast<std::size_t>(nx) * ny; }
   std::size_t index(int ix, int iy) const { return static_cast<std::size_t>(iy) * nx + ix; }

@@ -43,6 +43,7 @@
 #include "engine/predictors.h"
 #include "engine/rng.h"
 #include "engine/watchdog.h"
+#include "scene/scene_check.h"
 
 namespace hopperflow::engine {
 
@@ -281,9 +282,7 @@ class SimulationImpl {
 SimulationImpl::SimulationImpl(const SceneDesc& scene)
     : scene_(scene), rng_(scene.seed) {
   const SceneDesc& s = scene_;
-  if (!(s.width > 0) || !(s.height > 0)) throw Error(fmt::format("box {} x {} must have positive size", s.width, s.height));
-  if (!(s.tau > 0)) throw Error(fmt::format("run.tau = {} must be > 0", s.tau));
-  if (s.n > 0xFFFFFFF0ll) throw Error(fmt::format("particles.n = {} is too large", s.n));
+  scene::validate(s);  // the parser's rules: a scene built in code meets the same bounds
   const bool gravity = s.gravity.x != 0.0 || s.gravity.y != 0.0;
   if (!gravity && s.periodic_x && s.periodic_y) shape_ = Shape::PeriodicGas;
   else if (!s.periodic_x && !s.periodic_y) shape_ = Shape::Container;
@@ -291,7 +290,6 @@ SimulationImpl::SimulationImpl(const SceneDesc& scene)
 
   double dmax = 0, dmin = 1e300;
   for (const auto& sp : s.species) {
-    if (!(sp.diameter > 0)) throw Error(fmt::format("particles.diameters: {} must be > 0", sp.diameter));
     dmax = std::max(dmax, sp.diameter);
     dmin = std::min(dmin, sp.diameter);
   }
@@ -305,27 +303,13 @@ SimulationImpl::SimulationImpl(const SceneDesc& scene)
   radius_.resize(n);
   for (std::size_t i = 0; i < n; ++i) radius_[i] = 0.5 * s.species[species_[i]].diameter;
 
-  if (n > NeighbourLists::kMaxDisks) throw Error(fmt::format("particles.n = {} is too large", n));
   // The neighbour-box half-width h, from run.neighbour_box (smallest
   // diameters, default 0.25). Smaller boxes mean shorter lists but more
   // frequent rebuilds; the best width depends on the state (docs/performance.md).
-  if (!(s.neighbour_box > 0 && s.neighbour_box <= kMaxNeighbourBox))
-    throw Error(fmt::format("run.neighbour_box = {} must be in (0, {}] smallest diameters", s.neighbour_box,
-                            kMaxNeighbourBox));
   h_ = s.neighbour_box * dmin;
   reach_margin_ = 1e-9 * dmax;
   const double width = s.width, height = s.height;
   grid_ = CellGrid(width, height, dmax + 2.0 * h_ + 2.0 * reach_margin_, s.periodic_x, s.periodic_y, n);
-  // Three cells along a periodic direction keep the 3 x 3 neighbourhood free
-  // of duplicate images.
-  const double min_periodic = 3.0 * (dmax + 2.0 * h_ + 2.0 * reach_margin_);
-  auto too_small = [&](const char* key, double length, const char* extent) {
-    return Error(fmt::format("{} = {:g}: a periodic box must be at least 3 x (largest diameter + {:g}) = {:g} {} "
-                             "(the {:g} is twice run.neighbour_box = {:g} smallest diameters)",
-                             key, length, 2.0 * h_, min_periodic, extent, 2.0 * h_, s.neighbour_box));
-  };
-  if (s.periodic_x && grid_.nx() < 3) throw too_small("box.width", width, "wide");
-  if (s.periodic_y && grid_.ny() < 3) throw too_small("box.height", height, "high");
   shift_x_[0] = -width, shift_x_[1] = 0.0, shift_x_[2] = width;
   shift_y_[0] = -height, shift_y_[1] = 0.0, shift_y_[2] = height;
   for (int sx = -1; sx <= 1; ++sx)

@@ -7,19 +7,36 @@
 
 namespace hopperflow::io::h5 {
 
+namespace {
+
+// HDF5's own exit handler would close files a failed writer left open on
+// purpose (RunWriter's abandon()); every other file is closed explicitly.
+[[maybe_unused]] const bool kNoAtExit = (H5dont_atexit(), true);
+
+herr_t close_id(hid_t id) {
+  switch (H5Iget_type(id)) {
+    case H5I_FILE: return H5Fclose(id);
+    case H5I_GROUP: return H5Gclose(id);
+    case H5I_DATASET: return H5Dclose(id);
+    case H5I_DATASPACE: return H5Sclose(id);
+    case H5I_DATATYPE: return H5Tclose(id);
+    case H5I_ATTR: return H5Aclose(id);
+    case H5I_GENPROP_LST: return H5Pclose(id);
+    default: return 0;
+  }
+}
+
+}  // namespace
+
 void Handle::reset() {
   if (id_ < 0) return;
-  switch (H5Iget_type(id_)) {
-    case H5I_FILE: H5Fclose(id_); break;
-    case H5I_GROUP: H5Gclose(id_); break;
-    case H5I_DATASET: H5Dclose(id_); break;
-    case H5I_DATASPACE: H5Sclose(id_); break;
-    case H5I_DATATYPE: H5Tclose(id_); break;
-    case H5I_ATTR: H5Aclose(id_); break;
-    case H5I_GENPROP_LST: H5Pclose(id_); break;
-    default: break;
-  }
+  close_id(id_);
   id_ = H5I_INVALID_HID;
+}
+
+void close(Handle& h, const std::string& context) {
+  if (!h) return;
+  check_status(close_id(h.release()), context, "cannot close (disk full?)");
 }
 
 void silence_errors() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
@@ -34,6 +51,14 @@ std::string last_error() {
         return 0;
       },
       &msg);
+  // A failed system call's message is long ("file write failed: time = ..., errno = 28,
+  // error message = 'No space left on device', ..."): keep its system error.
+  const std::string key = "error message = '";
+  if (auto at = msg.find(key); at != std::string::npos) {
+    const auto end = msg.find('\'', at + key.size());
+    const std::string head = msg.substr(0, msg.find(':'));
+    msg = head + ": " + msg.substr(at + key.size(), end == std::string::npos ? std::string::npos : end - at - key.size());
+  }
   return msg;
 }
 
@@ -61,9 +86,11 @@ namespace {
 
 void write_attr_raw(hid_t obj, const char* name, hid_t type, const std::vector<hsize_t>& dims,
                     const void* data, const std::string& ctx) {
-  if (H5Aexists(obj, name) > 0) H5Adelete(obj, name);
-  Handle space(dims.empty() ? H5Screate(H5S_SCALAR)
-                            : H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr));
+  if (H5Aexists(obj, name) > 0)
+    check_status(H5Adelete(obj, name), ctx, fmt::format("cannot replace attribute {}", name));
+  Handle space(check(dims.empty() ? H5Screate(H5S_SCALAR)
+                                  : H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr),
+                     ctx, "cannot make a dataspace"));
   Handle attr(check(H5Acreate2(obj, name, type, space.get(), H5P_DEFAULT, H5P_DEFAULT), ctx,
                     fmt::format("cannot create attribute {}", name)));
   check_status(H5Awrite(attr.get(), type, data), ctx, fmt::format("cannot write attribute {}", name));

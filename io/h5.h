@@ -23,7 +23,12 @@ class Handle {
   Handle(const Handle&) = delete;
   Handle& operator=(const Handle&) = delete;
   ~Handle() { reset(); }
-  void reset();
+  void reset();  // closes, ignoring the result (see close() to check it)
+  hid_t release() {
+    hid_t id = id_;
+    id_ = H5I_INVALID_HID;
+    return id;
+  }
   hid_t get() const { return id_; }
   explicit operator bool() const { return id_ >= 0; }
 
@@ -39,6 +44,8 @@ std::string last_error();
 // Throws Error("<context>: <what> (<hdf5 message>)") if id < 0; returns id.
 hid_t check(hid_t id, const std::string& context, std::string_view what);
 void check_status(herr_t status, const std::string& context, std::string_view what);
+// Closes `h` (if open) and throws Error if HDF5 could not write out what it cached.
+void close(Handle& h, const std::string& context);
 
 // --- writing ---------------------------------------------------------------
 Handle create_group(hid_t parent, const char* name, const std::string& ctx);

@@ -4,6 +4,7 @@
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -77,7 +78,12 @@ class RunReaderImpl {
     std::vector<float> raw(2 * static_cast<std::size_t>(n_));
     h5::read_rows(dataset(fmt::format("{}/value", element)), H5T_NATIVE_FLOAT, k, 1, raw.data(), ctx_);
     std::vector<Vec2> out(static_cast<std::size_t>(n_));
-    for (std::size_t i = 0; i < out.size(); ++i) out[i] = {raw[2 * i], raw[2 * i + 1]};
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      if (!std::isfinite(raw[2 * i]) || !std::isfinite(raw[2 * i + 1]))
+        damaged(fmt::format("{}/value", element),
+                fmt::format("frame {} disk {} = ({}, {}) is not finite", frame, i, raw[2 * i], raw[2 * i + 1]));
+      out[i] = {raw[2 * i], raw[2 * i + 1]};
+    }
     return out;
   }
 
@@ -85,6 +91,18 @@ class RunReaderImpl {
   std::int64_t pair_index(std::int64_t frame) const {
     auto it = std::lower_bound(pair_steps_.begin(), pair_steps_.end(), frame);
     return (it == pair_steps_.end() || *it != frame) ? -1 : it - pair_steps_.begin();
+  }
+
+  // For a .part: what a run killed before its first flush leaves.
+  std::string killed_early_hint() const {
+    return path_.string().ends_with(".part")
+               ? " - a run killed before its first flush (no frame stored yet), or stopped by a failed write "
+                 "(disk full), leaves such a .part"
+               : "";
+  }
+
+  [[noreturn]] void damaged(std::string_view dataset, const std::string& what) const {
+    throw Error(fmt::format("{}: damaged: {} {}", ctx_, dataset, what));
   }
 
  private:
@@ -96,6 +114,10 @@ class RunReaderImpl {
         throw Error(fmt::format("{}: no such file (an unfinished run left {})", ctx_, part.string()));
       throw Error(fmt::format("{}: no such file", ctx_));
     }
+    // Only regular files: opening a FIFO or a device would block or read forever.
+    if (!fs::is_regular_file(path_, ec)) throw Error(fmt::format("{}: not a regular file", ctx_));
+    if (fs::file_size(path_, ec) == 0)
+      throw Error(fmt::format("{}: empty file{}", ctx_, killed_early_hint()));
     char sig[8] = {};
     std::ifstream(path_, std::ios::binary).read(sig, 8);
     if (std::memcmp(sig, "\x89HDF\r\n\x1a\n", 8) != 0)
@@ -107,15 +129,16 @@ class RunReaderImpl {
     hid_t f = H5Fopen(path_.string().c_str(), H5F_ACC_RDONLY, fapl.get());
     if (f < 0) {
       std::string why = h5::last_error();
-      throw Error(fmt::format("{}: damaged or truncated HDF5 file, cannot open it{}", ctx_,
-                              why.empty() ? "" : " (" + why + ")"));
+      throw Error(fmt::format("{}: damaged or truncated HDF5 file, cannot open it{}{}", ctx_,
+                              why.empty() ? "" : " (" + why + ")", killed_early_hint()));
     }
     file_ = Handle(f);
   }
 
   void check_format() {
     hid_t f = file_.get();
-    if (!h5::exists(f, "/h5md")) throw Error(fmt::format("{}: not an H5MD file (no /h5md group)", ctx_));
+    if (!h5::exists(f, "/h5md"))
+      throw Error(fmt::format("{}: not an H5MD file (no /h5md group){}", ctx_, killed_early_hint()));
     Handle h5md(H5Gopen2(f, "/h5md", H5P_DEFAULT));
     auto version = h5::read_attr_ints(h5md.get(), "version", ctx_ + ": /h5md");
     if (version.size() != 2 || version[0] != 1)
@@ -153,6 +176,9 @@ class RunReaderImpl {
     status_.collisions = static_cast<std::uint64_t>(h5::read_attr_int(st.get(), "collisions", sctx));
     status_.wall_seconds = h5::read_attr_double(st.get(), "wall_seconds", sctx);
     status_.stop_reason = h5::read_attr_string(st.get(), "stop_reason", sctx);
+    if (status_.frames < 0) damaged(layout::kStatus, fmt::format("says frames = {}", status_.frames));
+    if (!std::isfinite(status_.sim_time) || status_.sim_time < 0)
+      damaged(layout::kStatus, fmt::format("says sim_time = {}", status_.sim_time));
   }
 
   void read_parameters() {
@@ -179,6 +205,20 @@ class RunReaderImpl {
     return dims[0];
   }
 
+  void check_box() {
+    const std::string edges = fmt::format("{}/box/edges", layout::kParticles);
+    if (!h5::exists(file_.get(), edges)) return;
+    Handle d(h5::check(H5Dopen2(file_.get(), edges.c_str(), H5P_DEFAULT), ctx_, fmt::format("cannot open {}", edges)));
+    if (h5::dataset_dims(d.get(), ctx_) != std::vector<hsize_t>{2}) damaged(edges, "is not float64[2]");
+    double e[2] = {0, 0};
+    h5::read_rows(d.get(), H5T_NATIVE_DOUBLE, 0, 2, e, ctx_);
+    for (double v : e)
+      if (!std::isfinite(v) || v <= 0) damaged(edges, fmt::format("= [{}, {}]: box edges must be positive", e[0], e[1]));
+    if (e[0] != scene_.width || e[1] != scene_.height)
+      damaged(edges, fmt::format("= [{}, {}] disagrees with the stored scene's box {} x {}", e[0], e[1], scene_.width,
+                                 scene_.height));
+  }
+
   template <class T>
   std::vector<T> read_all(const std::string& path, hid_t mem_type, hsize_t rows) {
     std::vector<T> v(rows);
@@ -196,6 +236,15 @@ class RunReaderImpl {
       throw Error(fmt::format("{}: {} holds {} disks but the scene says particles.n = {}", ctx_, layout::kRadius, n_, scene_.n));
     radius_ = read_all<double>(layout::kRadius, H5T_NATIVE_DOUBLE, n);
     species_ = read_all<int>(layout::kSpecies, H5T_NATIVE_INT, n);
+    for (std::size_t i = 0; i < radius_.size(); ++i)
+      if (!std::isfinite(radius_[i]) || radius_[i] <= 0 || radius_[i] > 0.5 * std::min(scene_.width, scene_.height))
+        damaged(layout::kRadius, fmt::format("[{}] = {} is not a disk radius that fits the box", i, radius_[i]));
+    const auto n_species = static_cast<int>(scene_.species.size());
+    for (std::size_t i = 0; i < species_.size(); ++i)
+      if (species_[i] < 0 || species_[i] >= n_species)
+        damaged(layout::kSpecies, fmt::format("[{}] = {} is not a species of the scene (0..{})", i, species_[i],
+                                              n_species - 1));
+    check_box();
 
     const std::string grid_group = version_ >= 3 ? field_element("count") : std::string(layout::kFieldsV2);
     if (h5::exists(file_.get(), grid_group)) {
@@ -234,6 +283,13 @@ class RunReaderImpl {
     }
     frames_ = static_cast<std::int64_t>(stored);
     frame_times_ = read_all<double>(times, H5T_NATIVE_DOUBLE, stored);
+    for (std::size_t k = 0; k < frame_times_.size(); ++k)
+      if (!std::isfinite(frame_times_[k]) || (k > 0 && !(frame_times_[k] > frame_times_[k - 1])))
+        damaged(times, fmt::format("[{}] = {} is not a time after the previous frame's", k, frame_times_[k]));
+    const auto frame_steps = read_all<std::int64_t>(steps, H5T_NATIVE_INT64, stored);
+    for (std::size_t k = 0; k < frame_steps.size(); ++k)
+      if (frame_steps[k] != static_cast<std::int64_t>(k))
+        damaged(steps, fmt::format("[{}] = {} (frame steps must count 0, 1, 2, ...)", k, frame_steps[k]));
 
     // Trajectory frames: those whose step, position and velocity rows are all stored.
     std::string tstep = fmt::format("{}/step", layout::kPosition);
@@ -241,6 +297,9 @@ class RunReaderImpl {
     nt = std::min(nt, open_dataset(fmt::format("{}/value", layout::kPosition), {n, 2}));
     nt = std::min(nt, open_dataset(fmt::format("{}/value", layout::kVelocity), {n, 2}));
     traj_frames_ = read_all<std::int64_t>(tstep, H5T_NATIVE_INT64, nt);
+    for (std::size_t k = 0; k < traj_frames_.size(); ++k)
+      if (traj_frames_[k] < 0 || (k > 0 && traj_frames_[k] <= traj_frames_[k - 1]))
+        damaged(tstep, fmt::format("[{}] = {} is not a frame after the previous one", k, traj_frames_[k]));
     while (!traj_frames_.empty() && traj_frames_.back() >= frames_) traj_frames_.pop_back();
 
     const std::string pairs = pairs_group();
@@ -250,10 +309,21 @@ class RunReaderImpl {
     hsize_t rows = open_dataset(fmt::format("{}/i", pairs), {});
     rows = std::min(rows, open_dataset(fmt::format("{}/j", pairs), {}));
     rows = std::min(rows, open_dataset(fmt::format("{}/count", pairs), {}));
-    if (noff == 0) throw Error(fmt::format("{}: {} is empty (it must start with 0)", ctx_, poff));
+    if (noff == 0) {
+      if (!status_.complete && status_.frames == 0)
+        throw Error(fmt::format("{}: holds no frame: the run that wrote it was killed before its first flush", ctx_));
+      damaged(poff, "is empty (it must start with 0)");
+    }
     np = std::min(np, noff - 1);
     pair_steps_ = read_all<std::int64_t>(pstep, H5T_NATIVE_INT64, np);
     pair_offsets_ = read_all<std::int64_t>(poff, H5T_NATIVE_INT64, np + 1);
+    if (pair_offsets_[0] != 0) damaged(poff, fmt::format("[0] = {} (it must start with 0)", pair_offsets_[0]));
+    for (std::size_t k = 1; k < pair_offsets_.size(); ++k)
+      if (pair_offsets_[k] < pair_offsets_[k - 1])
+        damaged(poff, fmt::format("[{}] = {} is below the previous offset {}", k, pair_offsets_[k], pair_offsets_[k - 1]));
+    for (std::size_t k = 0; k < pair_steps_.size(); ++k)
+      if (pair_steps_[k] < 0 || (k > 0 && pair_steps_[k] <= pair_steps_[k - 1]))
+        damaged(pstep, fmt::format("[{}] = {} is not a frame after the previous one", k, pair_steps_[k]));
     // Keep only pair frames whose rows are all stored and that lie within the stored frames.
     while (!pair_steps_.empty() &&
            (pair_steps_.back() >= frames_ || pair_offsets_[pair_steps_.size()] > static_cast<std::int64_t>(rows))) {
@@ -298,6 +368,10 @@ std::vector<float> RunReader::read_field(std::string_view name, std::int64_t fir
                             first + count, impl_->frames_));
   std::vector<float> out(static_cast<std::size_t>(count) * impl_->grid_.size());
   h5::read_rows(impl_->dataset(p), H5T_NATIVE_FLOAT, first, count, out.data(), impl_->ctx_);
+  for (std::size_t k = 0; k < out.size(); ++k)
+    if (!std::isfinite(out[k]))
+      impl_->damaged(p, fmt::format("frame {} box {} = {} is not finite", first + static_cast<std::int64_t>(k / impl_->grid_.size()),
+                                    k % impl_->grid_.size(), out[k]));
   return out;
 }
 
@@ -332,7 +406,14 @@ std::vector<PairCount> RunReader::read_pairs(std::int64_t frame) const {
                   col[c].data(), impl_->ctx_);
   }
   std::vector<PairCount> out(n);
-  for (std::size_t r = 0; r < n; ++r) out[r] = {col[0][r], col[1][r], col[2][r]};
+  const auto disks = static_cast<std::uint64_t>(impl_->n_);
+  for (std::size_t r = 0; r < n; ++r) {
+    out[r] = {col[0][r], col[1][r], col[2][r]};
+    if (!(out[r].i < out[r].j && out[r].j < disks))
+      impl_->damaged(fmt::format("{}/i, j", impl_->pairs_group()),
+                     fmt::format("row {} of frame {} is the pair ({}, {}), not i < j < {}", a + static_cast<std::int64_t>(r),
+                                 frame, out[r].i, out[r].j, disks));
+  }
   return out;
 }
 
@@ -340,8 +421,10 @@ std::vector<double> RunReader::read_series(std::string_view name) const {
   for (auto s : layout::kSeriesNames) {
     if (s != name) continue;
     std::vector<double> out(static_cast<std::size_t>(impl_->frames_));
-    h5::read_rows(impl_->dataset(fmt::format("{}/{}/value", layout::kObservables, name)), H5T_NATIVE_DOUBLE, 0,
-                  impl_->frames_, out.data(), impl_->ctx_);
+    const std::string p = fmt::format("{}/{}/value", layout::kObservables, name);
+    h5::read_rows(impl_->dataset(p), H5T_NATIVE_DOUBLE, 0, impl_->frames_, out.data(), impl_->ctx_);
+    for (std::size_t k = 0; k < out.size(); ++k)
+      if (!std::isfinite(out[k])) impl_->damaged(p, fmt::format("frame {} = {} is not finite", k, out[k]));
     return out;
   }
   throw Error(fmt::format("{}: '{}' is not a stored series", impl_->ctx_, name));
@@ -349,8 +432,10 @@ std::vector<double> RunReader::read_series(std::string_view name) const {
 
 std::vector<double> RunReader::read_system_stress() const {
   std::vector<double> out(4 * static_cast<std::size_t>(impl_->frames_));
-  h5::read_rows(impl_->dataset(fmt::format("{}/value", layout::kSystemStress)), H5T_NATIVE_DOUBLE, 0, impl_->frames_,
-                out.data(), impl_->ctx_);
+  const std::string p = fmt::format("{}/value", layout::kSystemStress);
+  h5::read_rows(impl_->dataset(p), H5T_NATIVE_DOUBLE, 0, impl_->frames_, out.data(), impl_->ctx_);
+  for (std::size_t k = 0; k < out.size(); ++k)
+    if (!std::isfinite(out[k])) impl_->damaged(p, fmt::format("frame {} = {} is not finite", k / 4, out[k]));
   return out;
 }
 

@@ -5,12 +5,14 @@
 
 #include <cstdlib>
 #include <cstring>
+#include <optional>
 #include <system_error>
 
 #include "core/build_info.h"
 #include "core/error.h"
 #include "io/h5.h"
 #include "io/layout.h"
+#include "io/output_claim.h"
 #include "scene/scene_values.h"
 
 namespace hopperflow::io {
@@ -68,9 +70,11 @@ class AppendColumn {
     count.insert(count.end(), row_dims_.begin(), row_dims_.end());
     start.resize(dims.size(), 0);
     h5::check_status(H5Dset_extent(dset_.get(), dims.data()), ctx_, "cannot extend a dataset (disk full?)");
-    Handle file_space(H5Dget_space(dset_.get()));
-    H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr);
-    Handle mem_space(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr));
+    Handle file_space(h5::check(H5Dget_space(dset_.get()), ctx_, "cannot get a dataset's space"));
+    h5::check_status(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr),
+                     ctx_, "cannot select rows to write");
+    Handle mem_space(h5::check(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr), ctx_,
+                               "cannot make a dataspace"));
     h5::check_status(H5Dwrite(dset_.get(), mem_type_, mem_space.get(), file_space.get(), H5P_DEFAULT, buffer_.data()),
                      ctx_, "cannot write (disk full?)");
     written_ += buffered_;
@@ -78,6 +82,10 @@ class AppendColumn {
     buffer_.clear();
   }
   hid_t id() const { return dset_.get(); }
+  // Closes the dataset, checking that HDF5 could write out what it cached.
+  void close() { h5::close(dset_, ctx_); }
+  // Forgets the dataset without closing it (after a failed write, see abandon()).
+  void forget() { dset_.release(); }
 
  private:
   Handle dset_;
@@ -101,22 +109,23 @@ struct Element {
 class RunWriterImpl {
  public:
   RunWriterImpl(const fs::path& path, const SceneDesc& scene, const std::vector<double>& radius,
-                const std::vector<int>& species, const Author& author)
+                const std::vector<int>& species, bool force, const Author& author)
       : path_(path), part_(path.string() + ".part"), scene_(scene), ctx_(part_.string()),
         n_(radius.size()), grid_(FieldGrid::make(scene.field_box, scene.width, scene.height)), author_(author) {
     h5::silence_errors();
     if (species.size() != radius.size())
       throw Error(fmt::format("{}: {} radii but {} species", ctx_, radius.size(), species.size()));
-    prepare_path();
-    Handle fcpl(H5Pcreate(H5P_FILE_CREATE));
-    hid_t f = H5Fcreate(part_.string().c_str(), H5F_ACC_TRUNC, fcpl.get(), H5P_DEFAULT);
-    if (f < 0 && h5::last_error().find("lock") != std::string::npos)
-      throw Error(fmt::format("{}: is being written by another process (another hopper run with the same -o?)", ctx_));
-    file_ = Handle(h5::check(f, ctx_, "cannot create run file"));
-    write_header(radius, species);
-    create_elements();
-    write_status(false, RunStatus{});
-    H5Fflush(file_.get(), H5F_SCOPE_GLOBAL);
+    claim_.emplace(path, force);  // before anything on disk is touched
+    file_ = Handle(h5::check(H5Fcreate(part_.string().c_str(), H5F_ACC_TRUNC, file_creation().get(),
+                                       file_access().get()),
+                             ctx_, "cannot create run file"));
+    guarded([&] {
+      write_header(radius, species);
+      create_elements();
+      flush_columns();
+      write_status(false, RunStatus{});
+      h5::check_status(H5Fflush(file_.get(), H5F_SCOPE_GLOBAL), ctx_, "cannot flush (disk full?)");
+    });
   }
 
   ~RunWriterImpl() {
@@ -131,6 +140,11 @@ class RunWriterImpl {
 
   void append(const Frame& f) {
     if (!file_) throw Error(fmt::format("{}: append after the run file was closed", ctx_));
+    if (failed_) throw Error(fmt::format("{}: append after a failed write", ctx_));
+    guarded([&] { append_checked(f); });
+  }
+
+  void append_checked(const Frame& f) {
     if (f.index != frames_)
       throw Error(fmt::format("{}: frame {} appended, expected frame {}", ctx_, f.index, frames_));
     if (f.collisions.size() != n_ || f.grid.nx != grid_.nx || f.grid.ny != grid_.ny)
@@ -175,29 +189,68 @@ class RunWriterImpl {
 
   void finish(const RunStatus& status) {
     if (!file_) throw Error(fmt::format("{}: finish after the run file was closed", ctx_));
-    close_with(status, true);
-    std::error_code ec;
-    fs::rename(part_, path_, ec);
-    if (ec) throw Error(fmt::format("{}: cannot rename to {}: {}", ctx_, path_.string(), ec.message()));
+    if (failed_) throw Error(fmt::format("{}: not complete: an earlier write failed", ctx_));
+    guarded([&] { close_with(status, true); });
+    claim_->commit();
   }
 
+  // After a failed write nothing more is written: the .part keeps what its
+  // last successful flush stored and is never renamed.
   void close_incomplete(const RunStatus& status) {
-    if (file_) close_with(status, false);
+    if (!file_) return;
+    if (failed_) return abandon();
+    guarded([&] { close_with(status, false); });
   }
 
   const fs::path& temp_path() const { return part_; }
 
  private:
-  void prepare_path() {
-    if (path_.empty()) throw Error("run file: empty output path");
-    std::error_code ec;
-    if (fs::is_directory(path_, ec))
-      throw Error(fmt::format("{}: is a directory, not a run file path", path_.string()));
-    fs::path dir = path_.parent_path();
-    if (!dir.empty() && !fs::exists(dir, ec)) {
-      fs::create_directories(dir, ec);
-      if (ec) throw Error(fmt::format("{}: cannot create directory {}: {}", path_.string(), dir.string(), ec.message()));
+  // Free space is never reused and metadata is written only at a flush, so
+  // a kill between flushes leaves the last flushed state intact (RUNFILE.md).
+  static Handle file_creation() {
+    Handle fcpl(H5Pcreate(H5P_FILE_CREATE));
+    H5Pset_file_space_strategy(fcpl.get(), H5F_FSPACE_STRATEGY_NONE, false, 1);
+    return fcpl;
+  }
+  static Handle file_access() {
+    Handle fapl(H5Pcreate(H5P_FILE_ACCESS));
+    H5Pset_file_locking(fapl.get(), false, true);  // OutputClaim holds the lock
+    H5AC_cache_config_t mdc{};
+    mdc.version = H5AC__CURR_CACHE_CONFIG_VERSION;
+    H5Pget_mdc_config(fapl.get(), &mdc);
+    mdc.evictions_enabled = false;
+    mdc.incr_mode = H5C_incr__off;
+    mdc.flash_incr_mode = H5C_flash_incr__off;
+    mdc.decr_mode = H5C_decr__off;
+    H5Pset_mdc_config(fapl.get(), &mdc);
+    return fapl;
+  }
+
+  // Runs `write`; on any failure marks the writer failed and rethrows.
+  template <class F>
+  void guarded(F&& write) {
+    try {
+      write();
+    } catch (...) {
+      failed_ = true;
+      abandon();
+      throw;
     }
+  }
+
+  // After a failed write: forget every handle without closing it. Closing
+  // would make HDF5 write its caches once more over the last flushed state
+  // (and HDF5 1.10 crashes at exit after a failed file close); the process
+  // keeps the ids and the OS closes the file.
+  void abandon() {
+    for (Element* e : {&collisions_, &position_, &velocity_, &image_, &stress_}) e->group.release(), e->value.forget();
+    for (auto& e : series_) e.group.release(), e.value.forget();
+    for (auto& e : fields_) e.group.release(), e.value.forget();
+    for (AppendColumn* c : {&frame_step_, &frame_time_, &traj_step_, &traj_time_, &pair_step_, &pair_offset_, &pair_i_,
+                            &pair_j_, &pair_count_})
+      c->forget();
+    pairs_group_.release();
+    file_.release();
   }
 
   void write_header(const std::vector<double>& radius, const std::vector<int>& species) {
@@ -387,7 +440,7 @@ class RunWriterImpl {
   void flush_columns() {
     if (periodic()) image_.value.flush();
     for (AppendColumn* c : {&frame_step_, &frame_time_, &collisions_.value, &position_.value, &velocity_.value,
-                            &traj_step_, &traj_time_, &stress_.value, &pair_step_, &pair_offset_, &pair_i_, &pair_j_, &pair_count_})
+                            &image_.value, &traj_step_, &traj_time_, &stress_.value, &pair_step_, &pair_offset_, &pair_i_, &pair_j_, &pair_count_})
       c->flush();
     for (auto& e : series_) e.value.flush();
     for (auto& e : fields_) e.value.flush();
@@ -402,7 +455,7 @@ class RunWriterImpl {
     st.collisions = last_.collisions;
     st.stop_reason = "running (or killed)";
     write_status(false, st);
-    H5Fflush(file_.get(), H5F_SCOPE_GLOBAL);
+    h5::check_status(H5Fflush(file_.get(), H5F_SCOPE_GLOBAL), ctx_, "cannot flush (disk full?)");
   }
 
   void write_status(bool complete, const RunStatus& st) {
@@ -427,14 +480,19 @@ class RunWriterImpl {
     if (status.events == 0) status.events = last_.events;
     if (status.collisions == 0) status.collisions = last_.collisions;
     write_status(complete, status);
-    // Close every object before the file so the file really closes.
-    collisions_ = {}, position_ = {}, velocity_ = {}, image_ = {}, stress_ = {};
-    frame_step_ = {}, frame_time_ = {}, traj_step_ = {}, traj_time_ = {};
-    pair_step_ = {}, pair_offset_ = {}, pair_i_ = {}, pair_j_ = {}, pair_count_ = {};
-    series_.clear(), fields_.clear();
-    pairs_group_.reset();
     h5::check_status(H5Fflush(file_.get(), H5F_SCOPE_GLOBAL), ctx_, "cannot flush (disk full?)");
-    file_.reset();
+    // Close every object before the file so the file really closes; each close is checked.
+    for (AppendColumn* c : {&frame_step_, &frame_time_, &collisions_.value, &position_.value, &velocity_.value,
+                            &image_.value, &traj_step_, &traj_time_, &stress_.value, &pair_step_, &pair_offset_, &pair_i_, &pair_j_,
+                            &pair_count_})
+      c->close();
+    for (auto& e : series_) e.value.close();
+    for (auto& e : fields_) e.value.close();
+    for (Element* e : {&collisions_, &position_, &velocity_, &image_, &stress_}) h5::close(e->group, ctx_);
+    for (auto& e : series_) h5::close(e.group, ctx_);
+    for (auto& e : fields_) h5::close(e.group, ctx_);
+    h5::close(pairs_group_, ctx_);
+    h5::close(file_, ctx_);
   }
 
   struct Last {
@@ -443,6 +501,8 @@ class RunWriterImpl {
   };
 
   fs::path path_, part_;
+  std::optional<OutputClaim> claim_;
+  bool failed_ = false;
   SceneDesc scene_;
   std::string ctx_;
   std::size_t n_;
@@ -462,8 +522,8 @@ class RunWriterImpl {
 };
 
 RunWriter::RunWriter(const fs::path& path, const SceneDesc& scene, const std::vector<double>& radius,
-                     const std::vector<int>& species, const Author& author)
-    : impl_(std::make_unique<RunWriterImpl>(path, scene, radius, species, author)) {}
+                     const std::vector<int>& species, bool force, const Author& author)
+    : impl_(std::make_unique<RunWriterImpl>(path, scene, radius, species, force, author)) {}
 
 Author Author::parse(std::string_view text) {
   auto trim = [](std::string_view v) {

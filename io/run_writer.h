@@ -3,7 +3,11 @@
 // The file is written under `<path>.part` and renamed to `path` by finish();
 // if the run stops early (signal, error) close_incomplete() flushes it,
 // marks it incomplete and leaves it readable as `<path>.part` — an earlier
-// file at `path` is never touched before a run completes.
+// file at `path` is never touched before a run completes. One writer per
+// path: the .part is locked before anything is written, and a file at `path`
+// (or a leftover .part) is replaced only with `force` and only if it is a
+// run file. Every HDF5 write is checked: a failed write throws Error, and the
+// .part then keeps what its last flush stored and is never renamed.
 //
 //   io::RunWriter w("runs/a.h5", scene, sim.radius(), sim.species());
 //   sim.run([&](const Frame& f) { w.append(f); });
@@ -50,9 +54,10 @@ class RunWriterImpl;
 
 class RunWriter {
  public:
-  // Throws hopperflow::Error naming the path if it cannot be created.
+  // Throws hopperflow::Error naming the path if it cannot be created or
+  // claimed (another writer, a file that may not be replaced).
   RunWriter(const std::filesystem::path& path, const SceneDesc& scene,
-            const std::vector<double>& radius, const std::vector<int>& species,
+            const std::vector<double>& radius, const std::vector<int>& species, bool force = false,
             const Author& author = Author::from_environment());
   ~RunWriter();  // without finish(): behaves like close_incomplete()
 

@@ -7,13 +7,12 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
-#include <numbers>
 #include <set>
 #include <sstream>
 #include <toml++/toml.h>
 
 #include "core/error.h"
-#include "core/funnel.h"
+#include "scene/scene_check.h"
 
 namespace hopperflow::scene {
 namespace {
@@ -64,10 +63,6 @@ constexpr KeySpec kKeys[] = {
     {"analysis.region_y", Kind::FloatArray},
     {"analysis.wall_margin", Kind::Float},
 };
-
-// The largest area fraction a scene may ask for (random close packing of
-// bidisperse disks is ~0.84; the engine's lattice fill needs some slack too).
-constexpr double kMaxPacking = 0.85;
 
 std::string_view kind_name(Kind k) {
   switch (k) {
@@ -233,10 +228,6 @@ class SceneReader {
   [[noreturn]] void fail(std::string_view key, std::string_view what) const {
     throw Error(fmt::format("{}: {} {}", where(key), key, what));
   }
-  // "hopper.opening = 6 (default)" — names a value and whether the file gave it.
-  std::string show(std::string_view key, double v) const {
-    return fmt::format("{} = {}{}", key, v, present(key) ? "" : " (default)");
-  }
 
   void check_keys() const {
     for (const auto& [k, node] : table_) {
@@ -343,82 +334,12 @@ class SceneReader {
     for (std::size_t i = 0; i < d.size(); ++i) s.species.push_back({d[i], f[i] / sum});
   }
 
-  void require(bool ok, std::string_view key, const std::string& what) const {
-    if (!ok) fail(key, what);
-  }
-
   void validate(const SceneDesc& s) const {
-    require(s.n >= 1, "particles.n", fmt::format("= {} must be >= 1", s.n));
-    require(s.mass_density > 0, "particles.mass_density", fmt::format("= {} must be > 0", s.mass_density));
-    require(s.width > 0, "box.width", fmt::format("= {} must be > 0", s.width));
-    require(s.height > 0, "box.height", fmt::format("= {} must be > 0", s.height));
-    double dmax = 0;
-    for (const auto& sp : s.species) dmax = std::max(dmax, sp.diameter);
-    require(dmax < s.width, "box.width", fmt::format("= {} must be larger than the largest disk diameter {}", s.width, dmax));
-    require(dmax < s.height, "box.height", fmt::format("= {} must be larger than the largest disk diameter {}", s.height, dmax));
-
-    if (s.base == BaseKind::Hopper && !s.periodic_y) {
-      require(s.opening > 0, "hopper.opening", fmt::format("= {} must be > 0 for a hopper base (use hopper.base = \"closed\" for no outlet)", s.opening));
-      require(s.opening < s.width, "hopper.opening",
-              fmt::format("= {} must be less than {} for a hopper base", s.opening, show("box.width", s.width)));
+    try {
+      scene::validate(s, [this](std::string_view key) { return present(key); });
+    } catch (const SceneError& e) {
+      throw Error(fmt::format("{}: {}", where(e.key()), e.what()));
     }
-    if (s.funnel_angle != 0) {
-      require(s.funnel_angle > 0 && s.funnel_angle < 90, "hopper.funnel_angle",
-              fmt::format("= {} must be in [0, 90) degrees (0 = flat base)", s.funnel_angle));
-      require(s.base == BaseKind::Hopper && !s.periodic_y, "hopper.funnel_angle",
-              fmt::format("= {} needs hopper.base = \"hopper\" (the funnel walls end at the outlet)", s.funnel_angle));
-      require(!s.periodic_x, "hopper.funnel_angle",
-              fmt::format("= {} needs side walls (box.periodic_x = false): the funnel walls end at them", s.funnel_angle));
-      const double hf = funnel_height(s);
-      require(hf <= 0.5 * s.height, "hopper.funnel_angle",
-              fmt::format("= {} makes funnel walls {:.4g} high ((W - A)/2 tan θ), more than half of {}", s.funnel_angle,
-                          hf, show("box.height", s.height)));
-    }
-    if (s.periodic_y && s.base == BaseKind::Hopper && present("hopper.base"))
-      fail("box.periodic_y", "= true cannot be combined with hopper.base = \"hopper\" (a periodic y has no base)");
-    if (s.periodic_y && s.base == BaseKind::Hopper && !present("hopper.base"))
-      fail("box.periodic_y", "= true needs hopper.base = \"closed\" (a periodic y has no base or outlet)");
-    require(s.reflect_probability >= 0 && s.reflect_probability <= 1, "hopper.reflect_probability",
-            fmt::format("= {} must be in [0, 1]", s.reflect_probability));
-
-    auto unit_interval = [&](std::string_view key, double v) {
-      require(v >= 0 && v <= 1, key, fmt::format("= {} must be in [0, 1]", v));
-    };
-    unit_interval("collisions.restitution", s.restitution);
-    unit_interval("collisions.wall_tangential", s.wall_tangential);
-    unit_interval("collisions.wall_normal", s.wall_normal);
-    require(s.u_cut >= 0, "collisions.u_cut", fmt::format("= {} must be >= 0", s.u_cut));
-
-    require(s.temperature >= 0, "init.temperature", fmt::format("= {} must be >= 0", s.temperature));
-    require(s.fill_height >= 0 && s.fill_height <= s.height, "init.fill_height",
-            fmt::format("= {} must be in [0, {}] (0 = whole box)", s.fill_height, show("box.height", s.height)));
-    double disk_area = 0;
-    for (const auto& sp : s.species) disk_area += sp.fraction * std::numbers::pi * sp.diameter * sp.diameter / 4;
-    disk_area *= static_cast<double>(s.n);
-    double fill = s.fill_height > 0 ? s.fill_height : s.height;
-    double phi = disk_area / (s.width * fill);
-    if (phi > kMaxPacking)
-      fail("particles.n", fmt::format("= {} disks do not fit: they cover {:.3g} of the {} x {} {} (at most {} is possible)",
-                                      s.n, phi, s.width, fill, s.fill_height > 0 ? "fill region" : "box", kMaxPacking));
-
-    require(s.tau > 0, "run.tau", fmt::format("= {} must be > 0", s.tau));
-    require(s.duration >= s.tau, "run.duration", fmt::format("= {} must be at least {}", s.duration, show("run.tau", s.tau)));
-    require(s.max_wall_seconds >= 0, "run.max_wall_seconds", fmt::format("= {} must be >= 0 (0 = no limit)", s.max_wall_seconds));
-    require(s.stop_when_clogged >= 0, "run.stop_when_clogged",
-            fmt::format("= {} must be >= 0 (0 = never stop a clogged hopper)", s.stop_when_clogged));
-    require(s.neighbour_box > 0 && s.neighbour_box <= kMaxNeighbourBox, "run.neighbour_box",
-            fmt::format("= {} must be in (0, {}] (smallest diameters)", s.neighbour_box, kMaxNeighbourBox));
-
-    require(s.trajectory_every >= 1, "output.trajectory_every", fmt::format("= {} must be >= 1", s.trajectory_every));
-    require(s.pairs_every >= 0, "output.pairs_every", fmt::format("= {} must be >= 0 (0 = never)", s.pairs_every));
-    require(s.field_box > 0 && s.field_box <= std::min(s.width, s.height), "fields.box",
-            fmt::format("= {} must be > 0 and at most the box size ({} x {})", s.field_box, s.width, s.height));
-
-    require(s.discard >= 0, "analysis.discard", fmt::format("= {} must be >= 0", s.discard));
-    require(s.region_y0 >= 0 && s.region_y0 < s.region_y1 && s.region_y1 <= s.height, "analysis.region_y",
-            fmt::format("= [{}, {}] must satisfy 0 <= y0 < y1 <= {}", s.region_y0, s.region_y1, show("box.height", s.height)));
-    require(s.wall_margin >= 0 && 2 * s.wall_margin < s.width, "analysis.wall_margin",
-            fmt::format("= {} must be >= 0 and leave part of {} (2 margins < width)", s.wall_margin, show("box.width", s.width)));
   }
 
   toml::table table_;

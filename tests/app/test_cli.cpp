@@ -205,10 +205,15 @@ TEST_F(Cli, OverridesAreStoredAndSameSeedGivesSameData) {
 TEST_F(Cli, SigintLeavesReadableIncompletePartAndKeepsOldFile) {
   fs::path scene = write_scene("long.toml", tiny_scene(100000.0));
   fs::path out = dir_ / "run.h5";
-  std::ofstream(out) << "an earlier result";
+  ASSERT_EQ(sh(fmt::format("run {} -o {} -q", write_scene("short.toml", tiny_scene(0.5)).string(), out.string())).status, 0);
+  auto bytes = [&] {
+    std::ifstream in(out, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), {});
+  };
+  const std::string earlier = bytes();
   std::string exe = HOPPER_EXE, s = scene.string(), o = out.string();
   std::vector<char*> argv{exe.data(), const_cast<char*>("run"), s.data(), const_cast<char*>("-o"), o.data(),
-                          const_cast<char*>("--quiet"), nullptr};
+                          const_cast<char*>("--quiet"), const_cast<char*>("--force"), nullptr};
   pid_t pid = 0;
   ASSERT_EQ(posix_spawn(&pid, exe.c_str(), nullptr, nullptr, argv.data(), environ), 0);
   fs::path part = out.string() + ".part";
@@ -230,9 +235,7 @@ TEST_F(Cli, SigintLeavesReadableIncompletePartAndKeepsOldFile) {
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 130);
 
-  std::ifstream in(out);
-  std::string old((std::istreambuf_iterator<char>(in)), {});
-  EXPECT_EQ(old, "an earlier result");
+  EXPECT_EQ(bytes(), earlier);  // the earlier complete run is untouched
   io::RunReader r(part);
   EXPECT_FALSE(r.status().complete);
   EXPECT_GE(r.frame_count(), flushed);
@@ -241,6 +244,69 @@ TEST_F(Cli, SigintLeavesReadableIncompletePartAndKeepsOldFile) {
   Result info = sh(fmt::format("info {} --json", part.string()));
   ASSERT_EQ(info.status, 0) << info.output;
   EXPECT_FALSE(nlohmann::json::parse(info.output)["complete"].get<bool>());
+}
+
+// -o never replaces a file that is not a run file (the scene itself
+// included), nor a complete run without --force; a second run of the same
+// -o while the first is writing is refused and changes nothing.
+TEST_F(Cli, OutputsAreNeverReplacedSilently) {
+  fs::path scene = write_scene("tiny.toml", tiny_scene(0.5));
+  Result r = sh(fmt::format("run {} -o {} -q", scene.string(), scene.string()));
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("is not a hopperflow run file: refusing to replace it"), std::string::npos) << r.output;
+  std::ifstream in(scene);
+  EXPECT_EQ(std::string((std::istreambuf_iterator<char>(in)), {}), tiny_scene(0.5));
+
+  fs::path out = dir_ / "run.h5";
+  ASSERT_EQ(sh(fmt::format("run {} -o {} -q", scene.string(), out.string())).status, 0);
+  r = sh(fmt::format("run {} -o {} -q", scene.string(), out.string()));
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("already holds a run: pass --force"), std::string::npos) << r.output;
+  r = sh(fmt::format("run {} -o {} -q --force --set run.seed=8", scene.string(), out.string()));
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(io::RunReader(out).scene().seed, 8u);
+
+  // Two runs, one -o: the second is refused while the first writes; the first completes.
+  fs::path longer = write_scene("longer.toml", tiny_scene(20.0));
+  fs::path two = dir_ / "two.h5";
+  std::string exe = HOPPER_EXE, sc = longer.string(), o = two.string();
+  std::vector<char*> argv{exe.data(), const_cast<char*>("run"), sc.data(), const_cast<char*>("-o"), o.data(),
+                          const_cast<char*>("--quiet"), nullptr};
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, exe.c_str(), nullptr, nullptr, argv.data(), environ), 0);
+  for (int i = 0; i < 400 && !fs::exists(two.string() + ".part"); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(25));
+  r = sh(fmt::format("run {} -o {} -q --force", longer.string(), two.string()));
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("is being written by another process"), std::string::npos) << r.output;
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  io::RunReader done(two);
+  EXPECT_TRUE(done.status().complete);
+  EXPECT_EQ(done.frame_count(), 400);
+}
+
+// A full file system (a file-size limit, ulimit -f): the run stops with a
+// message and exit 1, the .part is left and never renamed or marked complete.
+TEST_F(Cli, AFullFileSystemFailsTheRunAndLeavesThePart) {
+  fs::path scene = write_scene("tiny.toml", tiny_scene(200.0));
+  fs::path out = dir_ / "full.h5";
+  const std::string cmd = fmt::format("bash -c 'ulimit -f 300; exec {} run {} -o {} -q' 2>&1", HOPPER_EXE,
+                                      scene.string(), out.string());
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string output;
+  char buf[4096];
+  while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) output.append(buf, n);
+  const int st = pclose(p);
+  ASSERT_TRUE(WIFEXITED(st)) << output;
+  EXPECT_EQ(WEXITSTATUS(st), 1) << output;
+  EXPECT_NE(output.find("File too large"), std::string::npos) << output;
+  EXPECT_NE(output.find("frames before the failure are in"), std::string::npos) << output;
+  EXPECT_EQ(output.find("wrote"), std::string::npos) << output;
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_TRUE(fs::exists(out.string() + ".part"));
 }
 
 TEST_F(Cli, UnwritableOutputFailsBeforeSimulating) {
@@ -262,14 +328,14 @@ TEST_F(Cli, SceneAndFileErrorsAreClear) {
       << r.output;
   EXPECT_FALSE(fs::exists(dir_ / "x.h5.part"));
 
-  // A geometry only the engine can rule out still names the file and the key.
+  // A geometry the neighbour cells rule out names the file, line and key.
   fs::path narrow = write_scene("narrow.toml",
                                 "version = 1\n[box]\nwidth = 3.5\nheight = 10.0\nperiodic_x = true\n"
                                 "[hopper]\nbase = \"closed\"\n[particles]\nn = 4\n[fields]\nbox = 0.5\n"
                                 "[analysis]\nregion_y = [1.0, 9.0]\nwall_margin = 0.0\n");
   r = sh(fmt::format("run {} -o {}", narrow.string(), (dir_ / "n.h5").string()));
   EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.output.find(narrow.string() + ": box.width = 3.5: a periodic box must be at least"), std::string::npos)
+  EXPECT_NE(r.output.find(narrow.string() + ":3: box.width = 3.5: a periodic box must be at least"), std::string::npos)
       << r.output;
   EXPECT_NE(r.output.find("twice run.neighbour_box = 0.25"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir_ / "n.h5.part"));
@@ -284,14 +350,14 @@ TEST_F(Cli, SceneAndFileErrorsAreClear) {
   EXPECT_NE(r.output.find("not a hopperflow run file"), std::string::npos) << r.output;
 }
 
-// An opening narrower than every disk can never pass one: the hopper is
-// clogged from the start. run.stop_when_clogged ends the run as complete with
+// An opening barely wider than the small disks (1.02 for d = 1 and 1.2) jams
+// at once: the hopper is clogged from the start. run.stop_when_clogged ends the run as complete with
 // the reason recorded; analyze then leaves it out without failing, although
 // no frame is left after the discard.
 TEST_F(Cli, AClogEndsTheRunAndTheAnalysisLeavesItOut) {
   fs::path scene = write_scene("tiny.toml", tiny_scene(50.0));
   fs::path clog = dir_ / "clog.h5", flow = dir_ / "flow.h5";
-  Result run = sh(fmt::format("run {} -o {} --set hopper.opening=0.8 --set run.stop_when_clogged=0.5", scene.string(),
+  Result run = sh(fmt::format("run {} -o {} --set hopper.opening=1.02 --set run.stop_when_clogged=0.5", scene.string(),
                               clog.string()));
   ASSERT_EQ(run.status, 0) << run.output;
   EXPECT_NE(run.output.find("clogged: no disk left the hopper after t = 0"), std::string::npos) << run.output;
@@ -314,7 +380,7 @@ TEST_F(Cli, AClogEndsTheRunAndTheAnalysisLeavesItOut) {
   std::ifstream js(tables / "summary.json");
   auto j = nlohmann::json::parse(js);
   ASSERT_EQ(j["ensembles"].size(), 2u);
-  EXPECT_DOUBLE_EQ(j["ensembles"][0]["opening"].get<double>(), 0.8);
+  EXPECT_DOUBLE_EQ(j["ensembles"][0]["opening"].get<double>(), 1.02);
   EXPECT_TRUE(j["ensembles"][0]["members"].empty());
   EXPECT_EQ(j["ensembles"][0]["clogged"].size(), 1u);
   EXPECT_TRUE(j["ensembles"][0]["v_flow"]["value"].is_null());

@@ -35,9 +35,10 @@ class RunFileTest : public ::testing::Test {
   void TearDown() override { fs::remove_all(dir_); }
 
   // Writes frames [0, frames) of the synthetic run; finishes if `complete`.
-  fs::path write_run(const std::string& name, std::int64_t frames, bool complete, const SceneDesc& s) {
+  fs::path write_run(const std::string& name, std::int64_t frames, bool complete, const SceneDesc& s,
+                     bool force = false) {
     fs::path p = dir_ / name;
-    io::RunWriter w(p, s, testdata::synthetic_radius(s), testdata::synthetic_species(s));
+    io::RunWriter w(p, s, testdata::synthetic_radius(s), testdata::synthetic_species(s), force);
     for (std::int64_t k = 0; k < frames; ++k) w.append(synthetic_frame(s, k));
     io::RunStatus st;
     st.frames = frames;
@@ -164,11 +165,14 @@ TEST_F(RunFileTest, SceneBuiltInCodeIsStoredAsCanonicalToml) {
 TEST_F(RunFileTest, IncompleteRunKeepsEarlierFileAndIsReadable) {
   SceneDesc s = small_scene();
   fs::path p = dir_ / "run.h5";
-  { std::ofstream(p) << "earlier result"; }
-  write_run("run.h5", 7, false, s);
-  std::ifstream in(p);
-  std::string old((std::istreambuf_iterator<char>(in)), {});
-  EXPECT_EQ(old, "earlier result");  // never clobbered by an unfinished run
+  write_run("run.h5", 3, true, s);
+  auto bytes = [&] {
+    std::ifstream in(p, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), {});
+  };
+  const std::string earlier = bytes();
+  write_run("run.h5", 7, false, s, /*force=*/true);
+  EXPECT_EQ(bytes(), earlier);  // never clobbered by an unfinished run
 
   io::RunReader r(p.string() + ".part");
   EXPECT_FALSE(r.status().complete);

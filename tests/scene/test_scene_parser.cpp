@@ -170,7 +170,7 @@ TEST(SceneParser, OverridesApplyBeforeValidationAndAreRecorded) {
 TEST(SceneParser, CanonicalTextRoundTrips) {
   SceneDesc s;
   s.name = "code \"quoted\"";
-  s.opening = 0.1 + 0.2;  // needs all 17 digits
+  s.opening = (0.1 + 0.2) * 10;  // 3.0000000000000004: needs all 17 digits
   s.n = 500;
   s.species = {{1.0, 0.25}, {1.4, 0.75}};
   s.wall_normal = 0.3;
@@ -264,7 +264,7 @@ INSTANTIATE_TEST_SUITE_P(
                   "x.toml:5: box.width = 1.1 must be larger than the largest disk diameter 1.2"},
         ErrorCase{"tau zero", "version = 1\n[run]\ntau = 0\n", "x.toml:3: run.tau = 0 must be > 0"},
         ErrorCase{"duration below tau", "version = 1\n[run]\nduration = 0.01\n",
-                  "x.toml:3: run.duration = 0.01 must be at least run.tau = 0.05 (default)"},
+                  "x.toml:3: run.duration = 0.01 must be at least run.tau = 0.05 (default) (at least one frame)"},
         ErrorCase{"periodic y with hopper", "version = 1\n[box]\nperiodic_y = true\n",
                   "x.toml:3: box.periodic_y = true needs hopper.base = \"closed\" (a periodic y has no base or outlet)"},
         ErrorCase{"region outside box", "version = 1\n[analysis]\nregion_y = [35, 80]\n",
@@ -281,9 +281,9 @@ INSTANTIATE_TEST_SUITE_P(
         ErrorCase{"negative clog stop", "version = 1\n[run]\nstop_when_clogged = -2\n",
                   "x.toml:3: run.stop_when_clogged = -2 must be >= 0 (0 = never stop a clogged hopper)"},
         ErrorCase{"neighbour box too large", "version = 1\n[run]\nneighbour_box = 0.5\n",
-                  "x.toml:3: run.neighbour_box = 0.5 must be in (0, 0.45] (smallest diameters)"},
+                  "x.toml:3: run.neighbour_box = 0.5 must be in [0.01, 0.45] (smallest diameters; smaller boxes rebuild the neighbour lists almost every event)"},
         ErrorCase{"zero neighbour box", "version = 1\n[run]\nneighbour_box = 0\n",
-                  "x.toml:3: run.neighbour_box = 0 must be in (0, 0.45] (smallest diameters)"},
+                  "x.toml:3: run.neighbour_box = 0 must be in [0.01, 0.45] (smallest diameters; smaller boxes rebuild the neighbour lists almost every event)"},
         ErrorCase{"funnel angle of 90", "version = 1\n[hopper]\nfunnel_angle = 90\n",
                   "x.toml:3: hopper.funnel_angle = 90 must be in [0, 90) degrees (0 = flat base)"},
         ErrorCase{"negative funnel angle", "version = 1\n[hopper]\nfunnel_angle = -10\n",

@@ -1,0 +1,300 @@
+// Run files under hostile conditions: a second writer of the same path,
+// files that must not be replaced, a full file system, SIGKILL at random
+// moments, damaged contents and a FIFO in place of a file.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <hdf5.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fmt/core.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <random>
+#include <thread>
+
+#include "core/error.h"
+#include "io/run_reader.h"
+#include "io/run_writer.h"
+#include "tests/support/synthetic_frames.h"
+
+namespace fs = std::filesystem;
+using namespace hopperflow;
+using hopperflow::testdata::small_scene;
+using hopperflow::testdata::synthetic_frame;
+
+namespace {
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), {});
+}
+
+template <class F>
+std::string error_of(F&& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+// Reads everything a command could read; throws on the first damaged value.
+void read_everything(const io::RunReader& r) {
+  for (std::int64_t k = 0; k < r.frame_count(); ++k) {
+    r.read_frame(k);
+  }
+  for (const char* s : {"kinetic_energy", "exits", "events"}) r.read_series(s);
+  r.read_system_stress();
+}
+
+class RunFileSafety : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           fmt::format("hopper-safety-{}-{}", getpid(), ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  fs::path write_run(const std::string& name, std::int64_t frames, const SceneDesc& s, bool force = false) {
+    fs::path p = dir_ / name;
+    io::RunWriter w(p, s, testdata::synthetic_radius(s), testdata::synthetic_species(s), force);
+    for (std::int64_t k = 0; k < frames; ++k) w.append(synthetic_frame(s, k));
+    io::RunStatus st;
+    st.frames = frames;
+    st.sim_time = static_cast<double>(frames) * s.tau;
+    w.finish(st);
+    return p;
+  }
+  fs::path dir_;
+};
+
+TEST_F(RunFileSafety, SecondWriterOfTheSamePathIsRefusedAndChangesNothing) {
+  SceneDesc s = small_scene();
+  fs::path p = dir_ / "run.h5", part = p.string() + ".part";
+  io::RunWriter first(p, s, testdata::synthetic_radius(s), testdata::synthetic_species(s));
+  for (int k = 0; k < 60; ++k) first.append(synthetic_frame(s, k));  // flushed at 50
+  const std::string before = slurp(part);
+  // A second writer in another process (as a second `hopper run` would be).
+  pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    std::string err = error_of([&] { io::RunWriter second(p, s, testdata::synthetic_radius(s), testdata::synthetic_species(s), true); });
+    _exit(err.find("is being written by another process") != std::string::npos ? 0 : 1);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  EXPECT_EQ(slurp(part), before);  // not a byte changed
+  for (int k = 60; k < 70; ++k) first.append(synthetic_frame(s, k));
+  io::RunStatus st;
+  st.frames = 70;
+  first.finish(st);
+  io::RunReader r(p);
+  EXPECT_TRUE(r.status().complete);
+  EXPECT_EQ(r.frame_count(), 70);
+  EXPECT_EQ(r.read_collisions(69), synthetic_frame(s, 69).collisions);
+}
+
+TEST_F(RunFileSafety, OnlyRunFilesAreReplacedAndOnlyWithForce) {
+  SceneDesc s = small_scene();
+  auto make = [&](const fs::path& p, bool force) {
+    io::RunWriter w(p, s, testdata::synthetic_radius(s), testdata::synthetic_species(s), force);
+  };
+  // A text file (a scene, notes) is never replaced, --force or not.
+  fs::path text = dir_ / "scene.toml";
+  { std::ofstream(text) << "version = 1\n"; }
+  for (bool force : {false, true}) {
+    std::string err = error_of([&] { make(text, force); });
+    EXPECT_NE(err.find("is not a hopperflow run file: refusing to replace it"), std::string::npos) << err;
+  }
+  EXPECT_EQ(slurp(text), "version = 1\n");
+  EXPECT_FALSE(fs::exists(text.string() + ".part"));
+
+  // A complete run is replaced only with force.
+  fs::path run = write_run("run.h5", 5, s);
+  const std::string done = slurp(run);
+  std::string err = error_of([&] { make(run, false); });
+  EXPECT_NE(err.find("already holds a run: pass --force"), std::string::npos) << err;
+  EXPECT_EQ(slurp(run), done);
+  write_run("run.h5", 7, s, /*force=*/true);
+  EXPECT_EQ(io::RunReader(run).frame_count(), 7);
+
+  // An interrupted run's .part is kept unless forced.
+  fs::path cut = dir_ / "cut.h5";
+  {
+    io::RunWriter w(cut, s, testdata::synthetic_radius(s), testdata::synthetic_species(s));
+    for (int k = 0; k < 3; ++k) w.append(synthetic_frame(s, k));
+  }
+  const std::string partial = slurp(cut.string() + ".part");
+  err = error_of([&] { make(cut, false); });
+  EXPECT_NE(err.find("holds the frames of an interrupted run"), std::string::npos) << err;
+  EXPECT_EQ(slurp(cut.string() + ".part"), partial);
+}
+
+// A full file system, made by a file-size limit (RLIMIT_FSIZE) in a child:
+// the failing write throws, the .part is never renamed, nothing is complete.
+TEST_F(RunFileSafety, FullFileSystemStopsTheWriterAndNeverCompletes) {
+  SceneDesc s = small_scene();
+  fs::path p = dir_ / "full.h5";
+  pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    signal(SIGXFSZ, SIG_IGN);
+    rlimit lim{40 * 1024, 40 * 1024};
+    setrlimit(RLIMIT_FSIZE, &lim);
+    try {
+      io::RunWriter w(p, s, testdata::synthetic_radius(s), testdata::synthetic_species(s));
+      for (int k = 0; k < 5000; ++k) w.append(synthetic_frame(s, k));
+      io::RunStatus st;
+      st.frames = 5000;
+      w.finish(st);
+    } catch (const Error& e) {
+      const std::string what = e.what();
+      _exit(what.find("File too large") != std::string::npos && what.find(p.string() + ".part") != std::string::npos ? 3 : 4);
+    }
+    _exit(0);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 3) << "3: the write failed with a message naming the file and the cause";
+  EXPECT_FALSE(fs::exists(p));
+  EXPECT_TRUE(fs::exists(p.string() + ".part"));
+  // Whatever the .part holds, it is not marked complete.
+  try {
+    io::RunReader r(p.string() + ".part");
+    EXPECT_FALSE(r.status().complete);
+  } catch (const Error&) {
+  }
+}
+
+// SIGKILL at random moments of a writer that flushes every 50 frames: every
+// .part opens and every frame up to the last flush reads back exactly.
+TEST_F(RunFileSafety, KillAtRandomMomentsKeepsEveryFlushedFrame) {
+  SceneDesc s = small_scene("[fields]\nbox = 0.5\n");
+  std::mt19937 rng(12345);
+  std::uniform_int_distribution<int> delay_us(2'000, 1'000'000);
+  int with_frames = 0;
+  for (int trial = 0; trial < 16; ++trial) {
+    fs::path p = dir_ / fmt::format("k{}.h5", trial), part = p.string() + ".part";
+    pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      io::RunWriter w(p, s, testdata::synthetic_radius(s), testdata::synthetic_species(s));
+      for (int k = 0;; ++k) w.append(synthetic_frame(s, k));
+    }
+    std::this_thread::sleep_for(std::chrono::microseconds(delay_us(rng)));
+    kill(pid, SIGKILL);
+    waitpid(pid, nullptr, 0);
+    if (!fs::exists(part) || fs::file_size(part) == 0) continue;  // killed before the file was created
+    std::string err = error_of([&] {
+      io::RunReader r(part);
+      EXPECT_FALSE(r.status().complete);
+      EXPECT_EQ(r.frame_count(), r.status().frames) << part;
+      EXPECT_EQ(r.status().frames % 50, 0);
+      read_everything(r);
+      for (std::int64_t k = 0; k < r.frame_count(); ++k)
+        ASSERT_EQ(r.read_collisions(k), synthetic_frame(s, k).collisions) << part << " frame " << k;
+      if (r.frame_count() > 0) {
+        ++with_frames;
+        const std::int64_t last = r.frame_count() - 1;
+        EXPECT_EQ(r.read_field("vy", last, 1).size(), r.grid().size());
+      }
+    });
+    // Killed inside the writer's first moments: the reader says exactly that.
+    if (err != "(no error)") {
+      EXPECT_NE(err.find("killed before its first flush"), std::string::npos) << err;
+    }
+  }
+  EXPECT_GT(with_frames, 3);
+}
+
+TEST_F(RunFileSafety, AFifoIsRefusedWithoutBlocking) {
+  fs::path fifo = dir_ / "pipe.h5";
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  const auto t0 = std::chrono::steady_clock::now();
+  std::string err = error_of([&] { io::RunReader r(fifo); });
+  EXPECT_NE(err.find("not a regular file"), std::string::npos) << err;
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(2));
+  // And a FIFO as the output's .part is not written into.
+  fs::path out = dir_ / "out.h5";
+  ASSERT_EQ(mkfifo((out.string() + ".part").c_str(), 0600), 0);
+  SceneDesc s = small_scene();
+  err = error_of([&] { io::RunWriter w(out, s, testdata::synthetic_radius(s), testdata::synthetic_species(s)); });
+  EXPECT_NE(err.find("not a regular file"), std::string::npos) << err;
+}
+
+// One damage per row: (dataset, how it is damaged). Each damaged copy of a
+// good run is refused with the dataset's name, by opening or by reading.
+struct Damage {
+  const char* dataset;
+  std::function<void(hid_t file)> apply;
+};
+
+template <class T>
+void overwrite(hid_t file, const char* path, hid_t mem_type, std::vector<hsize_t> start, T value) {
+  hid_t d = H5Dopen2(file, path, H5P_DEFAULT);
+  ASSERT_GE(d, 0) << path;
+  hid_t space = H5Dget_space(d);
+  std::vector<hsize_t> count(start.size(), 1);
+  H5Sselect_hyperslab(space, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr);
+  hid_t mem = H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr);
+  ASSERT_GE(H5Dwrite(d, mem_type, mem, space, H5P_DEFAULT, &value), 0) << path;
+  H5Sclose(mem), H5Sclose(space), H5Dclose(d);
+}
+
+TEST_F(RunFileSafety, DamagedFilesAreRefusedNamingTheDataset) {
+  SceneDesc s = small_scene();
+  fs::path good = write_run("good.h5", 12, s);
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  const float fnan = std::numeric_limits<float>::quiet_NaN();
+  const char* pos = "/particles/hopper/position/value";
+  const std::vector<Damage> table = {
+      {"/observables/pairs/i", [](hid_t f) { overwrite<std::uint32_t>(f, "/observables/pairs/i", H5T_NATIVE_UINT32, {0}, 50); }},
+      {"/observables/pairs/i", [](hid_t f) { overwrite<std::uint32_t>(f, "/observables/pairs/j", H5T_NATIVE_UINT32, {0}, 4000); }},
+      {"/observables/pairs/offset", [](hid_t f) { overwrite<std::int64_t>(f, "/observables/pairs/offset", H5T_NATIVE_INT64, {2}, 1); }},
+      {"/observables/pairs/offset", [](hid_t f) { overwrite<std::int64_t>(f, "/observables/pairs/offset", H5T_NATIVE_INT64, {0}, 5); }},
+      {"/particles/hopper/species", [](hid_t f) { overwrite<int>(f, "/particles/hopper/species", H5T_NATIVE_INT, {3}, 7); }},
+      {"/particles/hopper/species", [](hid_t f) { overwrite<int>(f, "/particles/hopper/species", H5T_NATIVE_INT, {3}, -1); }},
+      {"/particles/hopper/radius", [](hid_t f) { overwrite<double>(f, "/particles/hopper/radius", H5T_NATIVE_DOUBLE, {1}, -0.5); }},
+      {"/particles/hopper/radius", [=](hid_t f) { overwrite<double>(f, "/particles/hopper/radius", H5T_NATIVE_DOUBLE, {1}, nan); }},
+      {"/particles/hopper/radius", [](hid_t f) { overwrite<double>(f, "/particles/hopper/radius", H5T_NATIVE_DOUBLE, {1}, 1e30); }},
+      {pos, [=](hid_t f) { overwrite<float>(f, pos, H5T_NATIVE_FLOAT, {1, 4, 0}, fnan); }},
+      {pos, [=](hid_t f) { overwrite<double>(f, pos, H5T_NATIVE_DOUBLE, {0, 2, 1}, inf); }},
+      {"/particles/hopper/box/edges", [](hid_t f) { overwrite<double>(f, "/particles/hopper/box/edges", H5T_NATIVE_DOUBLE, {0}, 0.0); }},
+      {"/particles/hopper/box/edges", [=](hid_t f) { overwrite<double>(f, "/particles/hopper/box/edges", H5T_NATIVE_DOUBLE, {1}, nan); }},
+      {"/particles/hopper/collisions/time", [=](hid_t f) { overwrite<double>(f, "/particles/hopper/collisions/time", H5T_NATIVE_DOUBLE, {5}, nan); }},
+      {"/particles/hopper/collisions/time", [](hid_t f) { overwrite<double>(f, "/particles/hopper/collisions/time", H5T_NATIVE_DOUBLE, {5}, 0.0); }},
+      {"/particles/hopper/collisions/step", [](hid_t f) { overwrite<std::int64_t>(f, "/particles/hopper/collisions/step", H5T_NATIVE_INT64, {4}, 9); }},
+      {"/particles/hopper/position/step", [](hid_t f) { overwrite<std::int64_t>(f, "/particles/hopper/position/step", H5T_NATIVE_INT64, {1}, 0); }},
+      {"/observables/fields/vy/value", [=](hid_t f) { overwrite<float>(f, "/observables/fields/vy/value", H5T_NATIVE_FLOAT, {3, 2, 1}, fnan); }},
+      {"/observables/exits/value", [=](hid_t f) { overwrite<double>(f, "/observables/exits/value", H5T_NATIVE_DOUBLE, {2}, nan); }},
+      {"/observables/system_stress/value", [=](hid_t f) { overwrite<double>(f, "/observables/system_stress/value", H5T_NATIVE_DOUBLE, {2, 1}, inf); }},
+  };
+  for (std::size_t row = 0; row < table.size(); ++row) {
+    fs::path p = dir_ / fmt::format("damaged{}.h5", row);
+    fs::copy_file(good, p);
+    hid_t f = H5Fopen(p.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(f, 0);
+    table[row].apply(f);
+    H5Fclose(f);
+    std::string err = error_of([&] { read_everything(io::RunReader(p)); });
+    EXPECT_NE(err.find(p.string()), std::string::npos) << "row " << row << ": " << err;
+    EXPECT_NE(err.find(table[row].dataset), std::string::npos) << "row " << row << ": " << err;
+  }
+  EXPECT_EQ(error_of([&] { read_everything(io::RunReader(good)); }), "(no error)");
+}
+
+}  // namespace
