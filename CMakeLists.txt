@@ -63,3 +63,8 @@ if(BUILD_TESTING)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+option(HOPPER_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
+if(HOPPER_FUZZ)
+  add_subdirectory(fuzz)
+endif()

@@ -282,7 +282,8 @@ class SimulationImpl {
 SimulationImpl::SimulationImpl(const SceneDesc& scene)
     : scene_(scene), rng_(scene.seed) {
   const SceneDesc& s = scene_;
-  scene::validate(s);  // the parser's rules: a scene built in code meets the same bounds
+  // The parser's rules, less those a scene built in code may break on purpose.
+  scene::validate(s, {}, scene::Rules::Runnable);
   const bool gravity = s.gravity.x != 0.0 || s.gravity.y != 0.0;
   if (!gravity && s.periodic_x && s.periodic_y) shape_ = Shape::PeriodicGas;
   else if (!s.periodic_x && !s.periodic_y) shape_ = Shape::Container;

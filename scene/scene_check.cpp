@@ -58,7 +58,7 @@ double cell_side(const SceneDesc& s, const Sizes& z) {
 
 class Checker {
  public:
-  Checker(const SceneDesc& s, const KeyGiven& given) : s_(s), given_(given) {}
+  Checker(const SceneDesc& s, const KeyGiven& given, Rules rules) : s_(s), given_(given), all_(rules == Rules::All) {}
 
   void run() const {
     species_and_box();
@@ -144,7 +144,7 @@ class Checker {
               fmt::format("= {} must be > 0 for a hopper base (use hopper.base = \"closed\" for no outlet)", s.opening));
       require(s.opening < s.width, "hopper.opening",
               fmt::format("= {} must be less than {} for a hopper base", s.opening, show("box.width", s.width)));
-      require(s.opening > z.dmin, "hopper.opening",
+      require(!all_ || s.opening > z.dmin, "hopper.opening",
               fmt::format("= {} must be wider than the smallest disk (diameter {}): no disk could leave "
                           "(use hopper.base = \"closed\" for a base without outlet)",
                           s.opening, z.dmin));
@@ -183,7 +183,7 @@ class Checker {
     // whole box plus the initial thermal speed.
     const double g = std::hypot(s.gravity.x, s.gravity.y);
     const double speed = std::sqrt(2 * g * std::max(s.width, s.height) + 2 * std::max(0.0, s.temperature));
-    if (speed > 0)
+    if (speed > 0 && all_)
       require(s.u_cut <= kMaxUcutFraction * speed, "collisions.u_cut",
               fmt::format("= {} must be at most {:.3g}, {} of the scene's speed scale sqrt(2 |g| L + 2 T) = {:.3g} "
                           "(above it nearly every collision is elastic and resting disks bounce at 0.1 u_cut)",
@@ -254,13 +254,14 @@ class Checker {
 
   const SceneDesc& s_;
   const KeyGiven& given_;
+  bool all_;
 };
 
 std::string gigabytes(double bytes) { return fmt::format("{:.3g} GB", bytes / 1e9); }
 
 }  // namespace
 
-void validate(const SceneDesc& s, const KeyGiven& given) { Checker(s, given).run(); }
+void validate(const SceneDesc& s, const KeyGiven& given, Rules rules) { Checker(s, given, rules).run(); }
 
 MemoryEstimate memory_estimate(const SceneDesc& s) {
   MemoryEstimate m;

@@ -30,9 +30,15 @@ class SceneError : public Error {
 // Whether the scene text gave `key` (messages then omit "(default)").
 using KeyGiven = std::function<bool(std::string_view key)>;
 
+// Which rules: all of them (a scene from a file), or only those without
+// which the engine cannot run (a scene built in code may be pathological on
+// purpose, e.g. to test the watchdog: an opening no disk passes, a u_cut far
+// above the scene's speeds).
+enum class Rules { All, Runnable };
+
 // Every value against its physical bounds (scenes/README.md, "Bounds").
 // Throws SceneError naming the first key out of bounds and the bound.
-void validate(const SceneDesc& s, const KeyGiven& given = {});
+void validate(const SceneDesc& s, const KeyGiven& given = {}, Rules rules = Rules::All);
 
 // What a scene costs in memory before its first event: disks, neighbour cells,
 // the initial lattice and the coarse-graining grid.

@@ -1,0 +1,27 @@
+// libFuzzer target: any bytes given as a run file are either read completely
+// or refused with hopperflow::Error (never a crash, a hang or another exception).
+#include <unistd.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <string>
+
+#include "core/error.h"
+#include "io/run_reader.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  static const std::string path = "/tmp/hopper-fuzz-" + std::to_string(getpid()) + ".h5";
+  if (FILE* f = std::fopen(path.c_str(), "wb")) {
+    std::fwrite(data, 1, size, f);
+    std::fclose(f);
+  }
+  try {
+    hopperflow::io::RunReader r(path);
+    for (std::int64_t k = 0; k < r.frame_count() && k < 64; ++k) r.read_frame(k);
+    r.read_series("exits");
+    r.read_system_stress();
+  } catch (const hopperflow::Error&) {
+  }
+  return 0;
+}
