@@ -298,8 +298,14 @@ class RunReaderImpl {
     nt = std::min(nt, open_dataset(fmt::format("{}/value", layout::kVelocity), {n, 2}));
     traj_frames_ = read_all<std::int64_t>(tstep, H5T_NATIVE_INT64, nt);
     for (std::size_t k = 0; k < traj_frames_.size(); ++k)
-      if (traj_frames_[k] < 0 || (k > 0 && traj_frames_[k] <= traj_frames_[k - 1]))
+      if (traj_frames_[k] < 0 || (k > 0 && traj_frames_[k] <= traj_frames_[k - 1])) {
+        // An unfinished file may hold rows written after its last flush: keep what precedes them.
+        if (!status_.complete && traj_frames_[k - (k > 0)] < frames_) {
+          traj_frames_.resize(k);
+          break;
+        }
         damaged(tstep, fmt::format("[{}] = {} is not a frame after the previous one", k, traj_frames_[k]));
+      }
     while (!traj_frames_.empty() && traj_frames_.back() >= frames_) traj_frames_.pop_back();
 
     const std::string pairs = pairs_group();

@@ -67,7 +67,7 @@ class Checker {
     init();
     run_keys();
     output_and_fields();
-    analysis();
+    if (all_) analysis();  // the analysis defaults do not concern the engine
   }
 
  private:
@@ -201,7 +201,7 @@ class Checker {
     disk_area *= static_cast<double>(s.n);
     const double fill = s.fill_height > 0 ? s.fill_height : s.height;
     const double phi = disk_area / (s.width * fill);
-    if (phi > kMaxPacking)
+    if (phi > kMaxPacking && all_)  // in code, the engine's lattice fill says what does not fit
       fail("particles.n", fmt::format("= {} disks do not fit: they cover {:.3g} of the {} x {} {} (at most {} is possible)",
                                       s.n, phi, s.width, fill, s.fill_height > 0 ? "fill region" : "box", kMaxPacking));
   }
