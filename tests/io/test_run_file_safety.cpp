@@ -262,10 +262,10 @@ TEST_F(RunFileSafety, DamagedFilesAreRefusedNamingTheDataset) {
   const float fnan = std::numeric_limits<float>::quiet_NaN();
   const char* pos = "/particles/hopper/position/value";
   const std::vector<Damage> table = {
-      {"/observables/pairs/i", [](hid_t f) { overwrite<std::uint32_t>(f, "/observables/pairs/i", H5T_NATIVE_UINT32, {0}, 50); }},
-      {"/observables/pairs/i", [](hid_t f) { overwrite<std::uint32_t>(f, "/observables/pairs/j", H5T_NATIVE_UINT32, {0}, 4000); }},
-      {"/observables/pairs/offset", [](hid_t f) { overwrite<std::int64_t>(f, "/observables/pairs/offset", H5T_NATIVE_INT64, {2}, 1); }},
-      {"/observables/pairs/offset", [](hid_t f) { overwrite<std::int64_t>(f, "/observables/pairs/offset", H5T_NATIVE_INT64, {0}, 5); }},
+      {"/hopperflow/pairs/i", [](hid_t f) { overwrite<std::uint32_t>(f, "/hopperflow/pairs/i", H5T_NATIVE_UINT32, {0}, 50); }},
+      {"/hopperflow/pairs/i", [](hid_t f) { overwrite<std::uint32_t>(f, "/hopperflow/pairs/j", H5T_NATIVE_UINT32, {0}, 4000); }},
+      {"/hopperflow/pairs/offset", [](hid_t f) { overwrite<std::int64_t>(f, "/hopperflow/pairs/offset", H5T_NATIVE_INT64, {2}, 1); }},
+      {"/hopperflow/pairs/offset", [](hid_t f) { overwrite<std::int64_t>(f, "/hopperflow/pairs/offset", H5T_NATIVE_INT64, {0}, 5); }},
       {"/particles/hopper/species", [](hid_t f) { overwrite<int>(f, "/particles/hopper/species", H5T_NATIVE_INT, {3}, 7); }},
       {"/particles/hopper/species", [](hid_t f) { overwrite<int>(f, "/particles/hopper/species", H5T_NATIVE_INT, {3}, -1); }},
       {"/particles/hopper/radius", [](hid_t f) { overwrite<double>(f, "/particles/hopper/radius", H5T_NATIVE_DOUBLE, {1}, -0.5); }},
@@ -279,9 +279,9 @@ TEST_F(RunFileSafety, DamagedFilesAreRefusedNamingTheDataset) {
       {"/particles/hopper/collisions/time", [](hid_t f) { overwrite<double>(f, "/particles/hopper/collisions/time", H5T_NATIVE_DOUBLE, {5}, 0.0); }},
       {"/particles/hopper/collisions/step", [](hid_t f) { overwrite<std::int64_t>(f, "/particles/hopper/collisions/step", H5T_NATIVE_INT64, {4}, 9); }},
       {"/particles/hopper/position/step", [](hid_t f) { overwrite<std::int64_t>(f, "/particles/hopper/position/step", H5T_NATIVE_INT64, {1}, 0); }},
-      {"/observables/fields/vy/value", [=](hid_t f) { overwrite<float>(f, "/observables/fields/vy/value", H5T_NATIVE_FLOAT, {3, 2, 1}, fnan); }},
+      {"/observables/field_vy/value", [=](hid_t f) { overwrite<float>(f, "/observables/field_vy/value", H5T_NATIVE_FLOAT, {3, 2, 1}, fnan); }},
       {"/observables/exits/value", [=](hid_t f) { overwrite<double>(f, "/observables/exits/value", H5T_NATIVE_DOUBLE, {2}, nan); }},
-      {"/observables/system_stress/value", [=](hid_t f) { overwrite<double>(f, "/observables/system_stress/value", H5T_NATIVE_DOUBLE, {2, 1}, inf); }},
+      {"/observables/system_stress/value", [=](hid_t f) { overwrite<double>(f, "/observables/system_stress/value", H5T_NATIVE_DOUBLE, {2, 1, 0}, inf); }},
   };
   for (std::size_t row = 0; row < table.size(); ++row) {
     fs::path p = dir_ / fmt::format("damaged{}.h5", row);
