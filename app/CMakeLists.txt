@@ -6,7 +6,7 @@ add_library(hopperflow_app STATIC
   cmd_render.cpp cmd_figures.cpp cmd_reproduce.cpp cmd_export.cpp)
 add_library(hopperflow::app ALIAS hopperflow_app)
 target_link_libraries(hopperflow_app PUBLIC hopperflow::core CLI11::CLI11
-  PRIVATE hopperflow::engine hopperflow::scene hopperflow::io hopperflow::analysis hopperflow::render hopperflow::build_info
+  PRIVATE hopperflow::engine hopperflow::scene hopperflow::io hopperflow::analysis hopperflow::render hopperflow::build_info hopperflow::sweep
   fmt::fmt nlohmann_json::nlohmann_json Threads::Threads)
 
 add_executable(hopper main.cpp)
@@ -23,3 +23,5 @@ if(HELP2MAN_EXECUTABLE)
     VERBATIM)
   add_custom_target(man ALL DEPENDS ${man_page})
 endif()
+# reproduce's default scene when the binary is run from its build tree (installed: <prefix>/share/hopperflow).
+target_compile_definitions(hopperflow_app PRIVATE HOPPER_SOURCE_SCENES="${PROJECT_SOURCE_DIR}/scenes")

@@ -1,197 +1,182 @@
-// `hopper reproduce [--openings 4,5,6,7,8] [--seeds 1] [--duration T] [--jobs K] -o DIR`:
-// the paper's sweep of openings. Runs each (opening, seed) with `hopper run`
-// (skipping runs whose complete file exists), up to K at once (one engine
-// per core), then `hopper analyze` and `hopper figures` on all of them (and
-// with --movies `hopper render` of each and of all side by side).
-// Every step re-invokes this executable, so a step's failure or Ctrl-C is
-// reported by that step itself.
+// `hopper reproduce [--openings 4,5,6,7,8] [--seeds 1] [--duration T] -o DIR`:
+// the paper's sweep of openings as a plan of runs (sweep/), executed and merged.
+//   (default)          plan, run every unfinished run here (--jobs K at once,
+//                      or across the ranks under mpirun/srun), then merge
+//   --plan             write DIR/plan.json only
+//   --print-commands   one self-contained `hopper run ...` line per run of DIR/plan.json
+//   --task I           run item I of DIR/plan.json (a job-array task)
+//   --merge            analyse the finished runs of DIR/plan.json: tables, figures, report
+//   --movies           after the merge, `hopper render` of each finished run and of all side by side
 #include <fmt/core.h>
-#include <fmt/ranges.h>
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
+#include <unistd.h>
 
-#include <cerrno>
-#include <cstring>
+#include <algorithm>
 #include <filesystem>
-#include <map>
+#include <optional>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include "app/commands.h"
 #include "app/stop_signals.h"
 #include "core/error.h"
-#include "io/run_reader.h"
-#include "scene/scene_parser.h"
-#include "scene/scene_values.h"
-
-extern char** environ;
+#include "sweep/executor.h"
+#include "sweep/merge.h"
+#include "sweep/mpi_executor.h"
+#include "sweep/plan.h"
+#include "sweep/process.h"
+#include "sweep/run_state.h"
 
 namespace hopperflow::app {
 namespace {
 namespace fs = std::filesystem;
 
 struct ReproduceOptions {
-  std::string scene = "scenes/paper.toml";
-  std::vector<double> openings{4, 5, 6, 7, 8};
-  std::vector<std::uint64_t> seeds{1};
-  double duration = 0;  // 0 = the scene's
-  double stop_clogged = 10;  // run.stop_when_clogged for every run (= analyze's --clog-time): a clogged hopper ends its run
-  std::string out_dir;
+  sweep::SweepSpec spec;
+  std::string scene;  // empty: the installed paper scene (default_scene)
   bool quiet = false;
   bool movies = false;  // a movie per run and the comparison movie of the sweep
   unsigned jobs = std::max(1u, std::thread::hardware_concurrency());  // runs at once
+  bool plan_only = false, print_commands = false, merge_only = false;
+  std::optional<std::size_t> task;
 };
 
-// Starts `hopper <args...>` (printing the command line) and returns its pid.
-pid_t spawn_self(const std::vector<std::string>& args) {
-  std::vector<std::string> all{"/proc/self/exe"};
-  all.insert(all.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : all) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  fmt::print(stderr, "hopper reproduce: hopper {}\n", fmt::join(args, " "));
-  pid_t pid = 0;
-  if (int err = posix_spawn(&pid, "/proc/self/exe", nullptr, nullptr, argv.data(), environ))
-    throw Error(fmt::format("cannot start hopper {}: {}", args.empty() ? "" : args[0], std::strerror(err)));
-  return pid;
+// The paper scene shipped with this hopper, looked up from the executable, not
+// the working directory: installed (<prefix>/bin/hopper ->
+// <prefix>/share/hopperflow/scenes), next to the binary, or in the source tree
+// it was built from.
+fs::path default_scene() {
+  const fs::path exe_dir = fs::path(sweep::self_executable()).parent_path();
+  const fs::path candidates[] = {exe_dir / ".." / "share" / "hopperflow" / "scenes" / "paper.toml",
+                                 exe_dir / "scenes" / "paper.toml", fs::path(HOPPER_SOURCE_SCENES) / "paper.toml"};
+  for (const auto& p : candidates)
+    if (fs::exists(p)) return fs::weakly_canonical(p);
+  throw Error(fmt::format("no default scene: none of {}, {}, {} exists; name one with --scene",
+                          candidates[0].string(), candidates[1].string(), candidates[2].string()));
 }
 
-// A child's exit status (128+n if killed by signal n).
-int exit_status(int status) {
-  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 1;
+sweep::ExecOptions exec_options(const ReproduceOptions& opt) {
+  sweep::ExecOptions e;
+  e.executable = sweep::self_executable();
+  e.jobs = opt.jobs;
+  e.quiet = opt.quiet;
+  e.stop = &StopSignals::flag();
+  e.stop_signal = [] { return StopSignals::signal(); };
+  e.log = [](const std::string& line) { fmt::print(stderr, "hopper reproduce: {}\n", line); };
+  return e;
 }
 
-// Runs `hopper <args...>` and waits; returns its exit status.
-int run_self(const std::vector<std::string>& args) {
-  const pid_t pid = spawn_self(args);
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  return exit_status(status);
+// Throws for what an execution did not finish: ExitCode 130 after a signal,
+// an Error naming the failed (or elsewhere-claimed) runs otherwise.
+void check(const sweep::Plan& plan, const sweep::ExecReport& r) {
+  if (r.interrupted) throw ExitCode{130};
+  std::string why;
+  for (const auto& [i, rc] : r.failed) why += fmt::format("\n  {} (item {}): exit status {}", plan.items[i].label(), i, rc);
+  for (const auto& [i, who] : r.held) why += fmt::format("\n  {} (item {}): {}", plan.items[i].label(), i, who);
+  if (!why.empty())
+    throw Error(fmt::format("{} of the sweep's runs did not run to the end:{}",
+                            r.failed.size() + r.held.size(), why));
 }
 
-struct PendingRun {
-  std::vector<std::string> args;
-  std::string label;  // "opening 5, seed 1"
-};
-
-// Runs the pending runs, up to `jobs` at once. On SIGINT/SIGTERM it starts no
-// more, passes the signal on (a Ctrl-C reaches the children anyway, a `kill`
-// of this process does not) and waits for the running ones to finish their
-// files. Throws ExitCode{130} if interrupted, Error naming the first failed
-// run otherwise.
-void run_all(const std::vector<PendingRun>& todo, unsigned jobs) {
-  StopSignals signals;
-  std::map<pid_t, std::string> running;
-  std::size_t next = 0;
-  int failed_rc = 0;
-  std::string failed;
-  bool interrupted = false, forwarded = false;
-  while (next < todo.size() || !running.empty()) {
-    while (!interrupted && failed_rc == 0 && !StopSignals::flag() && next < todo.size() && running.size() < jobs) {
-      running.emplace(spawn_self(todo[next].args), todo[next].label);
-      ++next;
-    }
-    if (StopSignals::flag() && !forwarded) {
-      for (const auto& [pid, label] : running) kill(pid, StopSignals::signal());
-      forwarded = interrupted = true;
-    }
-    if (running.empty()) break;
-    int status = 0;
-    const pid_t pid = waitpid(-1, &status, 0);
-    if (pid < 0) {
-      if (errno == EINTR) continue;
-      throw Error(fmt::format("hopper reproduce: waiting for the runs failed: {}", std::strerror(errno)));
-    }
-    const auto it = running.find(pid);
-    if (it == running.end()) continue;
-    const int rc = exit_status(status);
-    if (rc == 128 + SIGINT || rc == 128 + SIGTERM) interrupted = true;  // hopper run exits 130 on either
-    else if (rc != 0 && failed_rc == 0) failed_rc = rc, failed = it->second;
-    if (rc == 0) fmt::print(stderr, "hopper reproduce: run for {} done\n", it->second);
-    else if (interrupted) fmt::print(stderr, "hopper reproduce: run for {} stopped\n", it->second);
-    else
-      fmt::print(stderr, "hopper reproduce: run for {} failed (exit status {}){}\n", it->second, rc,
-                 running.size() > 1 ? "; waiting for the runs still going" : "");
-    running.erase(it);
-  }
-  if (interrupted) throw ExitCode{130};
-  if (failed_rc != 0) throw Error(fmt::format("hopper run for {} failed (exit status {})", failed, failed_rc));
-}
-
-// True if `p` is a complete run of exactly the scene this sweep would run
-// there (every parsed value alike: base scene, opening, seed, duration, ...),
-// so a sweep resumed with another base scene or funnel does not reuse it.
-bool complete_run_exists(const fs::path& p, const SceneDesc& expected) {
-  if (!fs::exists(p)) return false;
-  try {
-    io::RunReader run(p);
-    return run.status().complete && scene::scene_to_toml(run.scene()) == scene::scene_to_toml(expected);
-  } catch (const Error&) {
-    return false;  // damaged or foreign: run it again
-  }
-}
-
-void reproduce(const ReproduceOptions& opt) {
-  if (!fs::exists(opt.scene)) throw Error(fmt::format("{}: scene file not found (--scene)", opt.scene));
-  if (!(opt.stop_clogged >= 0)) throw Error(fmt::format("--stop-clogged = {:g} must be >= 0 (0 = never)", opt.stop_clogged));
-  fs::path runs = fs::path(opt.out_dir) / "runs";
-  fs::create_directories(runs);
+// movies/<run>.mp4 of every finished run and movies/sweep.mp4 side by side; the worst exit status.
+int render_movies(const sweep::Plan& plan, const sweep::ExecOptions& e) {
+  const fs::path movies = plan.dir / "movies";
+  fs::create_directories(movies);
   std::vector<std::string> files;
-  std::vector<PendingRun> todo;
-  for (double a : opt.openings)
-    for (std::uint64_t seed : opt.seeds) {
-      fs::path out = runs / fmt::format("A{:g}_seed{}.h5", a, seed);
-      files.push_back(out.string());
-      std::vector<std::string> sets{fmt::format("hopper.opening={}", a), fmt::format("run.seed={}", seed),
-                                    // one name per opening: seeds of an opening are one ensemble
-                                    fmt::format("name=\"A{:g}\"", a),
-                                    fmt::format("run.stop_when_clogged={}", opt.stop_clogged)};
-      if (opt.duration > 0) {
-        sets.push_back(fmt::format("run.duration={}", opt.duration));
-        sets.push_back(fmt::format("analysis.discard={}", opt.duration / 2));
-      }
-      // The scene this run would be (a bad scene or opening fails here, before any run).
-      if (complete_run_exists(out, scene::parse_scene_file(opt.scene, sets))) {
-        fmt::print(stderr, "hopper reproduce: {} is complete, skipping\n", out.string());
-        continue;
-      }
-      // Not complete for this scene: an interrupted .part or another scene's run is redone.
-      std::vector<std::string> args{"run", opt.scene, "-o", out.string(), "--force"};
-      for (const auto& s : sets) args.insert(args.end(), {"--set", s});
-      // Progress lines of runs side by side would overwrite each other.
-      if (opt.quiet || opt.jobs > 1) args.push_back("--quiet");
-      todo.push_back({std::move(args), fmt::format("opening {:g}, seed {}", a, seed)});
+  for (const auto& it : plan.items)
+    if (sweep::finished(sweep::inspect(plan, it).state)) files.push_back(it.output.string());
+  auto self = [&](const std::vector<std::string>& args) {
+    e.log(sweep::shell_command("hopper", args));
+    const int rc = sweep::wait_process(sweep::start_process(e.executable, args));
+    if (rc == 130) throw ExitCode{130};
+    return rc;
+  };
+  int rc = 0;
+  for (const auto& f : files)
+    rc = std::max(rc, self({"render", f, "-o", (movies / fs::path(f).stem()).string() + ".mp4", "-q"}));
+  if (files.empty()) return rc;
+  std::vector<std::string> compare{"render"};
+  compare.insert(compare.end(), files.begin(), files.end());
+  compare.insert(compare.end(), {"-o", (movies / "sweep.mp4").string(), "-q"});
+  return std::max(rc, self(compare));
+}
+
+void merge(const sweep::Plan& plan, const sweep::ExecOptions& e, bool require_all, bool movies) {
+  const sweep::MergeReport m = sweep::merge(plan, e);
+  fmt::print("{}", sweep::report_text(plan, m));
+  fmt::print("report written to {}\n", (plan.dir / "report.md").string());
+  if (m.analyze_status == 130 || m.figures_status == 130) throw ExitCode{130};
+  if (m.finished == 0) throw Error(fmt::format("{}: no run of the plan is finished yet: nothing to analyse", plan.file().string()));
+  const int rc_m = movies ? render_movies(plan, e) : 0;
+  if (movies) fmt::print("movies {}\n", rc_m == 0 ? "ok" : fmt::format("failed ({})", rc_m));
+  if (m.analyze_status != 0 || m.figures_status != 0 || rc_m != 0) throw ExitCode{1};
+  if (require_all && m.finished < m.items.size())
+    throw Error(fmt::format("{} of {} runs are not finished", m.items.size() - m.finished, m.items.size()));
+}
+
+void reproduce(ReproduceOptions& opt) {
+  const sweep::ExecOptions e = exec_options(opt);
+  if (opt.task || opt.merge_only || (opt.print_commands && !opt.plan_only)) {
+    const sweep::Plan plan = sweep::read_plan(opt.spec.out_dir);
+    if (opt.print_commands) {
+      for (const auto& it : plan.items)
+        fmt::print("{}\n", sweep::shell_command(e.executable, sweep::run_arguments(plan, it)));
+      return;
     }
-  run_all(todo, opt.jobs);
-  std::vector<std::string> analyze{"analyze"}, figures{"figures"};
-  analyze.insert(analyze.end(), files.begin(), files.end());
-  figures.insert(figures.end(), files.begin(), files.end());
-  analyze.insert(analyze.end(), {"-o", (fs::path(opt.out_dir) / "tables").string()});
-  figures.insert(figures.end(), {"-o", (fs::path(opt.out_dir) / "figures").string()});
-  int rc_a = run_self(analyze);
-  if (rc_a == 130) throw ExitCode{130};
-  int rc_f = run_self(figures);
-  if (rc_f == 130) throw ExitCode{130};
-  int rc_m = 0;
-  if (opt.movies) {
-    const fs::path movies = fs::path(opt.out_dir) / "movies";
-    fs::create_directories(movies);
-    for (const auto& f : files) {
-      rc_m = std::max(rc_m, run_self({"render", f, "-o", (movies / fs::path(f).stem()).string() + ".mp4", "-q"}));
-      if (rc_m == 130) throw ExitCode{130};
+    if (opt.merge_only) return merge(plan, e, false, opt.movies);
+    const std::size_t i = *opt.task;
+    if (i >= plan.items.size())
+      throw Error(fmt::format("--task {}: the plan {} has items 0 to {}", i, plan.file().string(), plan.items.size() - 1));
+    if (sweep::finished(sweep::inspect(plan, plan.items[i]).state)) {
+      fmt::print(stderr, "hopper reproduce: {} ({}) is finished already\n", plan.items[i].output.string(),
+                 plan.items[i].label());
+      return;
     }
-    std::vector<std::string> compare{"render"};
-    compare.insert(compare.end(), files.begin(), files.end());
-    compare.insert(compare.end(), {"-o", (movies / "sweep.mp4").string(), "-q"});
-    rc_m = std::max(rc_m, run_self(compare));
-    if (rc_m == 130) throw ExitCode{130};
+    StopSignals signals;
+    sweep::ExecOptions one = e;
+    one.jobs = 1;
+    check(plan, sweep::run_local(plan, {i}, one));
+    return;
   }
-  fmt::print("hopper reproduce: {} runs in {}; analyze {}, figures {}{}\n", files.size(), runs.string(),
-             rc_a == 0 ? "ok" : fmt::format("failed ({})", rc_a), rc_f == 0 ? "ok" : fmt::format("failed ({})", rc_f),
-             !opt.movies ? "" : rc_m == 0 ? ", movies ok" : fmt::format(", movies failed ({})", rc_m));
-  if (rc_a != 0 || rc_f != 0 || rc_m != 0) throw ExitCode{1};
+
+  opt.spec.scene = opt.scene.empty() ? default_scene() : fs::path(opt.scene);
+  // Under mpirun/srun every rank builds the same plan; only rank 0 writes it
+  // (the ranks' run() calls come after MPI_Init, which says which is which).
+  const bool mpi = sweep::mpi_launched() && (sweep::mpi_built() || sweep::mpi_launch_size() > 1);
+  if (mpi && !sweep::mpi_built()) sweep::run_mpi({}, {}, {});  // throws: says how to get an MPI build
+  const sweep::Plan plan = sweep::make_plan(opt.spec);
+  std::string note;
+  const char* rank_env = std::getenv("OMPI_COMM_WORLD_RANK") ? std::getenv("OMPI_COMM_WORLD_RANK")
+                         : std::getenv("PMIX_RANK")           ? std::getenv("PMIX_RANK")
+                                                              : std::getenv("PMI_RANK");
+  const bool root = !mpi || !rank_env || std::string(rank_env) == "0";
+  if (root) {
+    sweep::write_plan(plan, &note);
+    if (!note.empty()) fmt::print(stderr, "hopper reproduce: {}\n", note);
+  }
+  if (opt.plan_only) {
+    fmt::print("plan of {} runs written to {}\n", plan.items.size(), plan.file().string());
+    if (opt.print_commands)
+      for (const auto& it : plan.items)
+        fmt::print("{}\n", sweep::shell_command(e.executable, sweep::run_arguments(plan, it)));
+    return;
+  }
+  std::vector<std::size_t> todo = sweep::pending_items(plan);
+  if (root)
+    for (const auto& it : plan.items)
+      if (std::find(todo.begin(), todo.end(), it.index) == todo.end())
+        fmt::print(stderr, "hopper reproduce: {} is complete, skipping\n", it.output.string());
+  StopSignals signals;
+  if (mpi) {
+    const sweep::MpiResult r = sweep::run_mpi(plan, todo, e);
+    if (!r.is_root) return;
+    fmt::print(stderr, "hopper reproduce: {} runs on {} ranks; ranks busy {:.1f} % of the time; {:.1f} s CPU in runs\n",
+               todo.size(), r.ranks, 100 * r.busy_fraction, r.cpu_seconds);
+    check(plan, r.report);
+  } else {
+    check(plan, sweep::run_local(plan, todo, e));
+  }
+  merge(plan, e, true, opt.movies);
 }
 
 }  // namespace
@@ -199,20 +184,29 @@ void reproduce(const ReproduceOptions& opt) {
 void add_reproduce_command(CLI::App& app) {
   auto opt = std::make_shared<ReproduceOptions>();
   auto* cmd = app.add_subcommand("reproduce", "Run the paper's sweep of openings, then analyze and draw figures");
-  cmd->add_option("--scene", opt->scene, "Base scene (default scenes/paper.toml)");
-  cmd->add_option("--openings", opt->openings, "Openings A to run (comma separated)")->delimiter(',');
-  cmd->add_option("--seeds", opt->seeds, "Seeds to run for each opening (comma separated)")->delimiter(',');
-  cmd->add_option("--duration", opt->duration, "Simulated time per run (default: the scene's; discard = half)");
-  cmd->add_option("--stop-clogged", opt->stop_clogged,
+  cmd->add_option("--scene", opt->scene, "Base scene (default: the installed scenes/paper.toml)");
+  cmd->add_option("--openings", opt->spec.openings, "Openings A to run (comma separated)")->delimiter(',');
+  cmd->add_option("--seeds", opt->spec.seeds, "Seeds to run for each opening (comma separated)")->delimiter(',');
+  cmd->add_option("--duration", opt->spec.duration, "Simulated time per run (default: the scene's; discard = half)");
+  cmd->add_option("--stop-clogged", opt->spec.stop_clogged,
                   "End a run when no disk has left for this long (a clogged hopper; analysis leaves it out); 0 = never")
       ->capture_default_str();
-  cmd->add_option("-o,--output", opt->out_dir, "Output directory: runs/, tables/, figures/")->required();
+  cmd->add_option("-o,--output", opt->spec.out_dir, "Sweep directory: plan.json, runs/, tables/, figures/, report.md")
+      ->required();
   cmd->add_option("-j,--jobs", opt->jobs, "Runs at once (default: the number of cores; each run uses one)")
       ->check(CLI::Range(1u, 256u))
       ->capture_default_str();
   cmd->add_flag("--movies", opt->movies,
-                "Also render movies/<run>.mp4 for every run and movies/sweep.mp4 with the openings side by side");
+                "Also render movies/<run>.mp4 for every finished run and movies/sweep.mp4 with the openings side by side");
   cmd->add_flag("-q,--quiet", opt->quiet, "No progress lines from the runs (always quiet with --jobs > 1)");
+  auto* plan = cmd->add_flag("--plan", opt->plan_only, "Only write DIR/plan.json (every run: scene, overrides, seed, output)");
+  cmd->add_flag("--print-commands", opt->print_commands,
+                "Print one self-contained `hopper run` line per run of DIR/plan.json (for GNU parallel or any launcher)");
+  auto* task = cmd->add_option("--task", opt->task, "Run item I of DIR/plan.json (e.g. --task $SLURM_ARRAY_TASK_ID)");
+  auto* merge = cmd->add_flag("--merge", opt->merge_only,
+                              "Analyse the finished runs of DIR/plan.json: tables, figures, report.md (names missing ones)");
+  task->excludes(plan)->excludes(merge);
+  merge->excludes(plan);
   cmd->callback([opt] { reproduce(*opt); });
 }
 

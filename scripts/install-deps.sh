@@ -9,7 +9,8 @@ PKGS=(g++ cmake ninja-build pkg-config
       libgtest-dev libgmock-dev libbenchmark-dev
       # clients that read our files in tests: h5py, GSD, ASE, the XDMF library
       python3-numpy python3-h5py python3-gsd python3-ase libxdmf-dev libxml2-dev libboost-dev
-      help2man)
+      help2man
+      libopenmpi-dev openmpi-bin)   # optional (MPI sweeps); the build works without
 missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -1,7 +1,7 @@
 # End-to-end tests: drive the built `hopper` binary.
 add_executable(test_cli test_cli.cpp)
 target_link_libraries(test_cli PRIVATE hopperflow::io fmt::fmt nlohmann_json::nlohmann_json GTest::gtest_main)
-target_compile_definitions(test_cli PRIVATE HOPPER_EXE="$<TARGET_FILE:hopper>")
+target_compile_definitions(test_cli PRIVATE HOPPER_EXE="$<TARGET_FILE:hopper>" TINY_SCENE="${CMAKE_CURRENT_SOURCE_DIR}/tiny.toml")
 add_dependencies(test_cli hopper)
 gtest_discover_tests(test_cli PROPERTIES TIMEOUT 300)
 
@@ -13,4 +13,19 @@ endif()
 add_test(NAME cli_conventions COMMAND ${HOPPERFLOW_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_conventions.py)
 set_tests_properties(cli_conventions PROPERTIES ENVIRONMENT "HOPPER=$<TARGET_FILE:hopper>" TIMEOUT 300)
 
+add_executable(test_sweep test_sweep.cpp)
+target_link_libraries(test_sweep PRIVATE hopperflow::io fmt::fmt nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(test_sweep PRIVATE HOPPER_EXE="$<TARGET_FILE:hopper>" TINY_SCENE="${CMAKE_CURRENT_SOURCE_DIR}/tiny.toml")
+if(HOPPER_MPI AND MPIEXEC_EXECUTABLE)
+  target_compile_definitions(test_sweep PRIVATE HOPPER_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()
+add_dependencies(test_sweep hopper)
+gtest_discover_tests(test_sweep PROPERTIES TIMEOUT 600)
+
+add_test(NAME installed_hopper COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/installed_hopper.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(installed_hopper PROPERTIES TIMEOUT 300)
+
 add_test(NAME build_info_sources COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/build_info_sources.sh ${PROJECT_SOURCE_DIR})
+
+add_test(NAME cluster_recipes COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cluster_recipes.sh $<TARGET_FILE:hopper> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cluster_recipes PROPERTIES TIMEOUT 300)

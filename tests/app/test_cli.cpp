@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "io/run_reader.h"
+#include "tests/app/cli_support.h"
 
 extern char** environ;
 namespace fs = std::filesystem;
@@ -21,44 +22,9 @@ using namespace hopperflow;
 
 namespace {
 
-struct Result {
-  int status = -1;
-  std::string output;  // stdout + stderr
-};
-
-Result sh(const std::string& args) {
-  std::string cmd = std::string(HOPPER_EXE) + " " + args + " 2>&1";
-  Result r;
-  FILE* p = popen(cmd.c_str(), "r");
-  char buf[4096];
-  while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) r.output.append(buf, n);
-  int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
-
-// A small hopper: 80 disks in 8 x 16 (area fraction 0.6), opening 3.
-std::string tiny_scene(double duration) {
-  return fmt::format(R"(version = 1
-name = "tiny"
-[particles]
-n = 80
-[box]
-width = 8
-height = 16
-[hopper]
-opening = 3
-[run]
-duration = {}
-tau = 0.05
-seed = 5
-[analysis]
-discard = 1
-region_y = [3, 12]
-wall_margin = 1
-)",
-                     duration);
-}
+using test::Result;
+Result sh(const std::string& args) { return test::hopper(args); }
+using test::tiny_scene;
 
 class Cli : public ::testing::Test {
  protected:

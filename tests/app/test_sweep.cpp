@@ -1,0 +1,173 @@
+// A sweep as a plan: `hopper reproduce --plan / --print-commands / --task /
+// --merge` (and mpirun when built with MPI) give the tables of the one-step
+// sequential sweep, through the built binary.
+#include <fmt/core.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "io/run_reader.h"
+#include "tests/app/cli_support.h"
+
+namespace fs = std::filesystem;
+using namespace hopperflow;
+
+namespace {
+
+using test::hopper;
+using test::Result;
+using test::shell;
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+class Sweep : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           fmt::format("hopper-sweep-{}-{}", getpid(), ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    std::ofstream(dir_ / "tiny.toml") << test::tiny_scene(5);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string spec() const {
+    return fmt::format("--scene {} --openings 3,3.5 --seeds 1,2 --duration 2 --quiet", (dir_ / "tiny.toml").string());
+  }
+  // Every table of `a` equals the one of `b`, the sweep directories' names aside.
+  void expect_same_tables(const fs::path& a, const fs::path& b) {
+    std::size_t compared = 0;
+    for (const auto& e : fs::directory_iterator(a / "tables")) {
+      const std::string name = e.path().filename().string();
+      const fs::path other = b / "tables" / name;
+      ASSERT_TRUE(fs::exists(other)) << other;
+      std::string ta = read(e.path()), tb = read(other);
+      for (std::size_t at; (at = ta.find(a.string())) != std::string::npos;) ta.replace(at, a.string().size(), "DIR");
+      for (std::size_t at; (at = tb.find(b.string())) != std::string::npos;) tb.replace(at, b.string().size(), "DIR");
+      EXPECT_EQ(ta, tb) << name;
+      ++compared;
+    }
+    EXPECT_GE(compared, 5u);
+  }
+  fs::path dir_;
+};
+
+TEST_F(Sweep, PlanWritesThePlanAndNothingElse) {
+  const fs::path d = dir_ / "planned";
+  Result r = hopper(fmt::format("reproduce {} --plan -o {}", spec(), d.string()));
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(d)) names.push_back(e.path().filename().string());
+  EXPECT_EQ(names, std::vector<std::string>{"plan.json"});
+  const auto j = nlohmann::json::parse(read(d / "plan.json"));
+  ASSERT_EQ(j["runs"].size(), 4u);
+  EXPECT_EQ(j["runs"][1]["opening"].get<double>(), 3.0);
+  EXPECT_EQ(j["runs"][1]["seed"].get<int>(), 2);
+  EXPECT_EQ(j["runs"][1]["output"].get<std::string>(), (d / "runs" / "A3_seed2.h5").string());
+  EXPECT_EQ(j["runs"][1]["scene"].get<std::string>(), (dir_ / "tiny.toml").string());
+  const auto sets = j["runs"][1]["set"].get<std::vector<std::string>>();
+  EXPECT_NE(std::find(sets.begin(), sets.end(), "run.duration=2"), sets.end());
+  // A task index outside the plan, and a plan that is not there, are refused with the reason.
+  Result bad = hopper(fmt::format("reproduce --task 4 -o {}", d.string()));
+  EXPECT_NE(bad.status, 0);
+  EXPECT_NE(bad.output.find("has items 0 to 3"), std::string::npos) << bad.output;
+  Result none = hopper(fmt::format("reproduce --merge -o {}", (dir_ / "nothing").string()));
+  EXPECT_NE(none.status, 0);
+  EXPECT_NE(none.output.find("reproduce --plan"), std::string::npos) << none.output;
+}
+
+// Tasks (the job-array path), one printed command run by the shell (the GNU
+// parallel path), then --merge: the tables of the sequential sweep.
+TEST_F(Sweep, TasksThenMergeGiveTheSequentialTables) {
+  const fs::path seq = dir_ / "seq", dist = dir_ / "dist";
+  Result s = hopper(fmt::format("reproduce {} --jobs 1 -o {}", spec(), seq.string()));
+  ASSERT_EQ(s.status, 0) << s.output;
+  ASSERT_EQ(hopper(fmt::format("reproduce {} --plan -o {}", spec(), dist.string())).status, 0);
+  Result cmds = hopper(fmt::format("reproduce --print-commands -o {}", dist.string()));
+  ASSERT_EQ(cmds.status, 0) << cmds.output;
+  std::vector<std::string> lines;
+  std::istringstream in(cmds.output);
+  for (std::string l; std::getline(in, l);) lines.push_back(l);
+  ASSERT_EQ(lines.size(), 4u) << cmds.output;
+  for (const auto& l : lines) EXPECT_EQ(l.rfind(fs::canonical(HOPPER_EXE).string() + " run ", 0), 0u) << l;
+  for (int i : {0, 1, 2}) {
+    Result t = hopper(fmt::format("reproduce --task {} -o {}", i, dist.string()));
+    ASSERT_EQ(t.status, 0) << t.output;
+  }
+  // Merging early names the missing run and analyses the others.
+  Result early = hopper(fmt::format("reproduce --merge -o {}", dist.string()));
+  ASSERT_EQ(early.status, 0) << early.output;
+  EXPECT_NE(read(dist / "report.md").find("| 3 | 3.5 | 2 | missing |"), std::string::npos) << read(dist / "report.md");
+  // The last run by its printed command, from another working directory.
+  Result last = shell(fmt::format("cd / && {} --quiet", lines[3]));
+  ASSERT_EQ(last.status, 0) << last.output;
+  Result again = hopper(fmt::format("reproduce --task 0 -o {}", dist.string()));
+  ASSERT_EQ(again.status, 0) << again.output;
+  EXPECT_NE(again.output.find("is finished already"), std::string::npos) << again.output;
+  Result merged = hopper(fmt::format("reproduce --merge -o {}", dist.string()));
+  ASSERT_EQ(merged.status, 0) << merged.output;
+  EXPECT_EQ(read(dist / "report.md").find("missing |"), std::string::npos) << read(dist / "report.md");
+  expect_same_tables(seq, dist);
+  EXPECT_TRUE(fs::exists(dist / "figures"));
+  // The tables name the commit that wrote each run.
+  const std::string prov = read(dist / "tables" / "provenance.csv");
+  io::RunReader run(dist / "runs" / "A3_seed1.h5");
+  EXPECT_FALSE(run.creator().commit.empty());
+  EXPECT_NE(prov.find(run.creator().commit), std::string::npos) << prov;
+}
+
+// A run claimed by a live process elsewhere is not run twice; a claim left by
+// a dead process of this host is taken over.
+TEST_F(Sweep, ClaimedRunsAreLeftAloneAndStaleClaimsTakenOver) {
+  const fs::path d = dir_ / "claims";
+  ASSERT_EQ(hopper(fmt::format("reproduce {} --plan -o {}", spec(), d.string())).status, 0);
+  fs::create_directories(d / "runs");
+  std::ofstream(d / "runs" / "A3_seed1.h5.claim") << "some-other-node 4242 1700000000\n";
+  Result held = hopper(fmt::format("reproduce --task 0 -o {}", d.string()));
+  EXPECT_NE(held.status, 0);
+  EXPECT_NE(held.output.find("claimed by some-other-node pid 4242"), std::string::npos) << held.output;
+  EXPECT_FALSE(fs::exists(d / "runs" / "A3_seed1.h5"));
+  // A pid that cannot be alive (beyond pid_max) on this host.
+  char host[256] = {};
+  gethostname(host, sizeof host - 1);
+  std::ofstream(d / "runs" / "A3_seed2.h5.claim") << host << " 99999999 1700000000\n";
+  Result stale = hopper(fmt::format("reproduce --task 1 -o {}", d.string()));
+  ASSERT_EQ(stale.status, 0) << stale.output;
+  EXPECT_TRUE(io::RunReader(d / "runs" / "A3_seed2.h5").status().complete);
+  EXPECT_FALSE(fs::exists(d / "runs" / "A3_seed2.h5.claim"));  // released when done
+}
+
+#ifdef HOPPER_MPIEXEC
+// mpirun hands the runs out from rank 0 and merges once: the sequential tables.
+TEST_F(Sweep, MpirunGivesTheSequentialTables) {
+  const fs::path seq = dir_ / "seq", mpi = dir_ / "mpi";
+  ASSERT_EQ(hopper(fmt::format("reproduce {} --jobs 1 -o {}", spec(), seq.string())).status, 0);
+  Result m = shell(fmt::format("{} --oversubscribe --allow-run-as-root -n 3 {} reproduce {} -o {}", HOPPER_MPIEXEC,
+                               HOPPER_EXE, spec(), mpi.string()));
+  ASSERT_EQ(m.status, 0) << m.output;
+  EXPECT_NE(m.output.find("on 3 ranks"), std::string::npos) << m.output;
+  expect_same_tables(seq, mpi);
+  EXPECT_EQ(read(mpi / "report.md").find("missing |"), std::string::npos);
+}
+#else
+// Started by an MPI launcher, a hopper built without MPI refuses rather than running the sweep once per rank.
+TEST_F(Sweep, WithoutMpiALaunchedSweepIsRefused) {
+  Result r = shell(fmt::format("OMPI_COMM_WORLD_SIZE=3 OMPI_COMM_WORLD_RANK=0 {} reproduce {} -o {}", HOPPER_EXE,
+                               spec(), (dir_ / "x").string()));
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.output.find("built without MPI"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / "x" / "runs"));
+}
+#endif
+
+}  // namespace
