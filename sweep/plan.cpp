@@ -71,12 +71,19 @@ std::string shell_command(const std::string& executable, const std::vector<std::
     if (!a.empty() && a.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-+=.,/:@%") ==
                           std::string::npos)
       return a;
-    std::string q = "'";
-    for (char c : a) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    return q + "'";
+    std::string q(1, '\'');
+    for (char c : a) {
+      if (c == '\'') q.append("'\\''");  // close, escaped quote, reopen
+      else q.push_back(c);
+    }
+    q.push_back('\'');
+    return q;
   };
   std::string line = quote(executable);
-  for (const auto& a : args) line += " " + quote(a);
+  for (const auto& a : args) {
+    line.push_back(' ');
+    line.append(quote(a));
+  }
   return line;
 }
 
