@@ -126,6 +126,25 @@ TEST_F(Sweep, TasksThenMergeGiveTheSequentialTables) {
   EXPECT_NE(prov.find(run.creator().commit), std::string::npos) << prov;
 }
 
+// --movies after the merge: a movie per finished run and the comparison movie,
+// each an MP4 (an ftyp box first); a sweep without --movies makes none.
+TEST_F(Sweep, MoviesAreRenderedAfterTheMerge) {
+  const fs::path d = dir_ / "movies";
+  const std::string one = fmt::format("--scene {} --openings 3,3.5 --duration 2 --quiet -o {}",
+                                      (dir_ / "tiny.toml").string(), d.string());
+  Result plain = hopper(fmt::format("reproduce {}", one));
+  ASSERT_EQ(plain.status, 0) << plain.output;
+  EXPECT_FALSE(fs::exists(d / "movies"));
+  Result r = hopper(fmt::format("reproduce --merge --movies -o {}", d.string()));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("movies ok"), std::string::npos) << r.output;
+  for (const char* name : {"A3_seed1.mp4", "A3.5_seed1.mp4", "sweep.mp4"}) {
+    const std::string bytes = read(d / "movies" / name);
+    ASSERT_GT(bytes.size(), 12u) << name;
+    EXPECT_EQ(bytes.substr(4, 4), "ftyp") << name;
+  }
+}
+
 // A run claimed by a live process elsewhere is not run twice; a claim left by
 // a dead process of this host is taken over.
 TEST_F(Sweep, ClaimedRunsAreLeftAloneAndStaleClaimsTakenOver) {
