@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "core/error.h"
+#include "core/xml_escape.h"
 #include "io/export.h"
 #include "io/h5.h"
 #include "io/layout.h"
@@ -18,19 +19,7 @@ using h5::Handle;
 
 namespace {
 
-std::string xml_escape(std::string_view s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
+using hopperflow::xml_escape;
 
 std::string dims_text(const std::vector<hsize_t>& d) {
   std::string s;
