@@ -7,11 +7,14 @@
 //   --task I           run item I of DIR/plan.json (a job-array task)
 //   --merge            analyse the finished runs of DIR/plan.json: tables, figures, report
 //   --movies           after the merge, `hopper render` of each finished run and of all side by side
+//   --json             the summary (plan, every run's state, the merge) as one JSON object on stdout
 #include <fmt/core.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <thread>
@@ -38,8 +41,66 @@ struct ReproduceOptions {
   bool movies = false;  // a movie per run and the comparison movie of the sweep
   unsigned jobs = std::max(1u, std::thread::hardware_concurrency());  // runs at once
   bool plan_only = false, print_commands = false, merge_only = false;
+  bool json = false;
   std::optional<std::size_t> task;
 };
+
+// While alive, what goes to stdout (this process's text and the summaries of
+// its `hopper run`/`analyze`/`figures` children, which inherit the descriptor)
+// goes to stderr, so that --json leaves stdout to the one JSON object.
+class StdoutToStderr {
+ public:
+  StdoutToStderr() {
+    std::fflush(stdout);
+    saved_ = ::dup(STDOUT_FILENO);
+    if (saved_ < 0 || ::dup2(STDERR_FILENO, STDOUT_FILENO) < 0)
+      throw Error("--json: cannot redirect stdout while the sweep runs");
+  }
+  ~StdoutToStderr() {
+    std::fflush(stdout);
+    ::dup2(saved_, STDOUT_FILENO);
+    ::close(saved_);
+  }
+  StdoutToStderr(const StdoutToStderr&) = delete;
+  StdoutToStderr& operator=(const StdoutToStderr&) = delete;
+
+ private:
+  int saved_ = -1;
+};
+
+// One plan item for --json: what it is, where it goes and where it stands.
+nlohmann::json item_json(const sweep::Plan& plan, const sweep::PlanItem& it, const sweep::ItemStatus& st,
+                         bool with_command, const std::string& executable) {
+  nlohmann::json j;
+  j["index"] = it.index;
+  j["opening"] = it.opening;
+  j["seed"] = it.seed;
+  j["output"] = it.output.string();
+  j["state"] = sweep::state_name(st.state);
+  j["detail"] = st.detail;
+  j["commit"] = st.creator.commit;  // of a finished run, else ""
+  j["dirty"] = st.creator.dirty;
+  if (with_command) j["command"] = sweep::shell_command(executable, sweep::run_arguments(plan, it));
+  return j;
+}
+
+// The sweep for --json: the plan and every item's state (`statuses` by plan index, or read from the files).
+nlohmann::json sweep_json(const sweep::Plan& plan, const std::vector<sweep::ItemStatus>& statuses, bool with_commands,
+                          const std::string& executable) {
+  nlohmann::json j;
+  j["output"] = plan.dir.string();
+  j["plan"] = plan.file().string();
+  j["scene"] = plan.scene.string();
+  j["runs"] = nlohmann::json::array();
+  std::size_t finished = 0;
+  for (const auto& it : plan.items) {
+    const sweep::ItemStatus st = it.index < statuses.size() ? statuses[it.index] : sweep::inspect(plan, it);
+    finished += sweep::finished(st.state);
+    j["runs"].push_back(item_json(plan, it, st, with_commands, executable));
+  }
+  j["finished"] = finished;
+  return j;
+}
 
 // The paper scene shipped with this hopper, looked up from the executable, not
 // the working directory: installed (<prefix>/bin/hopper ->
@@ -101,42 +162,59 @@ int render_movies(const sweep::Plan& plan, const sweep::ExecOptions& e) {
   return std::max(rc, self(compare));
 }
 
-void merge(const sweep::Plan& plan, const sweep::ExecOptions& e, bool require_all, bool movies) {
+// `json` (if given) gets the summary before anything is thrown, so a failed merge still reports it.
+void merge(const sweep::Plan& plan, const sweep::ExecOptions& e, bool require_all, bool movies, nlohmann::json* json) {
   const sweep::MergeReport m = sweep::merge(plan, e);
   fmt::print("{}", sweep::report_text(plan, m));
   fmt::print("report written to {}\n", (plan.dir / "report.md").string());
+  if (json) {
+    *json = sweep_json(plan, m.items, false, e.executable);
+    (*json)["report"] = (plan.dir / "report.md").string();
+    (*json)["tables"] = plan.tables_dir().string();
+    (*json)["analyze_status"] = m.analyze_status;
+    (*json)["figures"] = plan.figures_dir().string();
+    (*json)["figures_status"] = m.figures_status;
+  }
   if (m.analyze_status == 130 || m.figures_status == 130) throw ExitCode{130};
   if (m.finished == 0) throw Error(fmt::format("{}: no run of the plan is finished yet: nothing to analyse", plan.file().string()));
   const int rc_m = movies ? render_movies(plan, e) : 0;
   if (movies) fmt::print("movies {}\n", rc_m == 0 ? "ok" : fmt::format("failed ({})", rc_m));
+  if (json && movies) (*json)["movies"] = {{"dir", (plan.dir / "movies").string()}, {"status", rc_m}};
   if (m.analyze_status != 0 || m.figures_status != 0 || rc_m != 0) throw ExitCode{1};
   if (require_all && m.finished < m.items.size())
     throw Error(fmt::format("{} of {} runs are not finished", m.items.size() - m.finished, m.items.size()));
 }
 
-void reproduce(ReproduceOptions& opt) {
+// `json` (for --json) gets the summary of what was done; nullptr: text only.
+void reproduce(ReproduceOptions& opt, nlohmann::json* json) {
   const sweep::ExecOptions e = exec_options(opt);
   if (opt.task || opt.merge_only || (opt.print_commands && !opt.plan_only)) {
     const sweep::Plan plan = sweep::read_plan(opt.spec.out_dir);
     if (opt.print_commands) {
       for (const auto& it : plan.items)
         fmt::print("{}\n", sweep::shell_command(e.executable, sweep::run_arguments(plan, it)));
+      if (json) *json = sweep_json(plan, {}, true, e.executable);
       return;
     }
-    if (opt.merge_only) return merge(plan, e, false, opt.movies);
+    if (opt.merge_only) return merge(plan, e, false, opt.movies, json);
     const std::size_t i = *opt.task;
     if (i >= plan.items.size())
       throw Error(fmt::format("--task {}: the plan {} has items 0 to {}", i, plan.file().string(), plan.items.size() - 1));
+    auto task_json = [&] {
+      if (!json) return;
+      *json = sweep_json(plan, {}, false, e.executable);
+      (*json)["task"] = i;
+    };
     if (sweep::finished(sweep::inspect(plan, plan.items[i]).state)) {
       fmt::print(stderr, "hopper reproduce: {} ({}) is finished already\n", plan.items[i].output.string(),
                  plan.items[i].label());
-      return;
+      return task_json();
     }
     StopSignals signals;
     sweep::ExecOptions one = e;
     one.jobs = 1;
     check(plan, sweep::run_local(plan, {i}, one));
-    return;
+    return task_json();
   }
 
   opt.spec.scene = opt.scene.empty() ? default_scene() : fs::path(opt.scene);
@@ -159,6 +237,7 @@ void reproduce(ReproduceOptions& opt) {
     if (opt.print_commands)
       for (const auto& it : plan.items)
         fmt::print("{}\n", sweep::shell_command(e.executable, sweep::run_arguments(plan, it)));
+    if (json) *json = sweep_json(plan, {}, opt.print_commands, e.executable);
     return;
   }
   std::vector<std::size_t> todo = sweep::pending_items(plan);
@@ -176,7 +255,25 @@ void reproduce(ReproduceOptions& opt) {
   } else {
     check(plan, sweep::run_local(plan, todo, e));
   }
-  merge(plan, e, true, opt.movies);
+  merge(plan, e, true, opt.movies, json);
+}
+
+// With --json the text goes to stderr and the summary, once filled in, to stdout, also when the
+// sweep then fails (a run or the analysis did not finish): a script sees which.
+void reproduce_command(ReproduceOptions& opt) {
+  if (!opt.json) return reproduce(opt, nullptr);
+  nlohmann::json j;
+  auto print = [&] {
+    if (!j.is_null()) fmt::print("{}\n", j.dump(2));
+  };
+  try {
+    StdoutToStderr redirect;
+    reproduce(opt, &j);
+  } catch (...) {
+    print();
+    throw;
+  }
+  print();
 }
 
 }  // namespace
@@ -199,6 +296,9 @@ void add_reproduce_command(CLI::App& app) {
   cmd->add_flag("--movies", opt->movies,
                 "Also render movies/<run>.mp4 for every finished run and movies/sweep.mp4 with the openings side by side");
   cmd->add_flag("-q,--quiet", opt->quiet, "No progress lines from the runs (always quiet with --jobs > 1)");
+  cmd->add_flag("--json", opt->json,
+                "Print the summary as JSON on stdout: the plan, every run's state and the merge's outputs "
+                "(the runs' and the analysis' own text goes to stderr)");
   auto* plan = cmd->add_flag("--plan", opt->plan_only, "Only write DIR/plan.json (every run: scene, overrides, seed, output)");
   cmd->add_flag("--print-commands", opt->print_commands,
                 "Print one self-contained `hopper run` line per run of DIR/plan.json (for GNU parallel or any launcher)");
@@ -207,7 +307,7 @@ void add_reproduce_command(CLI::App& app) {
                               "Analyse the finished runs of DIR/plan.json: tables, figures, report.md (names missing ones)");
   task->excludes(plan)->excludes(merge);
   merge->excludes(plan);
-  cmd->callback([opt] { reproduce(*opt); });
+  cmd->callback([opt] { reproduce_command(*opt); });
 }
 
 }  // namespace hopperflow::app

@@ -94,6 +94,48 @@ class Conventions(unittest.TestCase):
                 self.assertIsInstance(j, dict)
         self.assertEqual(json.loads(hopper("info", os.path.join(d, "j.h5"), "--json").stdout)["frames"], 6)
 
+    def json_of(self, *args, code=0):
+        r = hopper(*args)
+        self.assertEqual(r.returncode, code, f"{args}: {r.stderr}")
+        return json.loads(r.stdout)  # nothing but the JSON on stdout, although children print summaries
+
+    def test_reproduce_analyze_figures_json(self):
+        sweep = os.path.join(self.dir, "sweep")
+        spec = ["--scene", self.scene, "--openings", "3", "--seeds", "1,2", "--duration", "2", "-q", "-o", sweep]
+        plan = self.json_of("reproduce", *spec, "--plan", "--print-commands", "--json")
+        self.assertEqual(plan["plan"], os.path.join(sweep, "plan.json"))
+        self.assertEqual([(r["index"], r["seed"], r["state"]) for r in plan["runs"]], [(0, 1, "missing"), (1, 2, "missing")])
+        self.assertTrue(plan["runs"][0]["command"].split()[1:3] == ["run", self.scene], plan["runs"][0]["command"])
+        task = self.json_of("reproduce", "--task", "1", "-q", "-o", sweep, "--json")
+        self.assertEqual(task["task"], 1)
+        self.assertEqual([r["state"] for r in task["runs"]], ["missing", "complete"])
+        self.assertEqual(task["finished"], 1)
+        full = self.json_of("reproduce", *spec, "--json")
+        self.assertEqual([r["state"] for r in full["runs"]], ["complete", "complete"])
+        self.assertEqual(full["finished"], 2)
+        self.assertEqual((full["analyze_status"], full["figures_status"]), (0, 0))
+        for key in ("report", "plan"):
+            self.assertTrue(os.path.isfile(full[key]), key)
+        self.assertTrue(os.path.isfile(os.path.join(full["tables"], "summary.json")))
+        self.assertTrue(os.path.isdir(full["figures"]))
+        self.assertRegex(full["runs"][0]["commit"], "^([0-9a-f]{40}|unknown)$")
+        merged = self.json_of("reproduce", "--merge", "-o", sweep, "--json")
+        self.assertEqual(merged["runs"], full["runs"])
+        # A merge with nothing finished: the error on stderr, the summary still on stdout.
+        empty = os.path.join(self.dir, "empty")
+        self.json_of("reproduce", *spec[:-1], empty, "--plan", "--json")
+        failed = self.json_of("reproduce", "--merge", "-o", empty, "--json", code=1)
+        self.assertEqual((failed["finished"], failed["analyze_status"]), (0, -1))
+
+        run = full["runs"][0]["output"]
+        analyzed = self.json_of("analyze", run, "-o", os.path.join(self.dir, "tables"), "--json", "-q")
+        self.assertEqual((analyzed["files"], analyzed["failed"]), ([run], {}))
+        self.assertIsInstance(analyzed["summary"], dict)
+        figures = self.json_of("figures", run, "-o", os.path.join(self.dir, "figures"), "--json", "-q")
+        self.assertGreater(len(figures["figures"]), 0)
+        for fig in figures["figures"]:
+            self.assertTrue(os.path.isfile(fig["file"]), fig)
+
 
 if __name__ == "__main__":
     unittest.main(verbosity=2)
