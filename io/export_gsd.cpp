@@ -3,7 +3,9 @@
 // (32-byte entries sorted by frame, then name id) and the name list (names
 // separated by 0 bytes, in a block of 64-byte segments). Everything is little-endian. Box and positions
 // follow HOOMD's convention: the box is centred on the origin, so a disk at
-// (x, y) in the run file is at (x - W/2, y - H/2, 0).
+// (x, y) in the run file is at (x - W/2, y - H/2, 0). A periodic run's images
+// (crossings of the periodic edges since t = 0) go to particles/image, so
+// that position + image * box is the unwrapped position.
 #include <fmt/core.h>
 
 #include <algorithm>
@@ -21,7 +23,7 @@ static_assert(std::endian::native == std::endian::little, "the GSD writer stores
 namespace {
 
 // Chunk element types of the GSD file layer.
-enum GsdType : std::uint8_t { kUint8 = 1, kUint32 = 3, kUint64 = 4, kInt8 = 5, kFloat = 9, kDouble = 10 };
+enum GsdType : std::uint8_t { kUint8 = 1, kUint32 = 3, kUint64 = 4, kInt8 = 5, kInt32 = 7, kFloat = 9, kDouble = 10 };
 
 // The chunk names, in name-list order (their position is the index entries' id).
 enum ChunkId : std::uint16_t {
@@ -32,6 +34,7 @@ enum ChunkId : std::uint16_t {
   kTime,
   kN,
   kDiameter,
+  kImage,
   kPosition,
   kTypeid,
   kTypes,
@@ -39,9 +42,9 @@ enum ChunkId : std::uint16_t {
   kChunkCount
 };
 constexpr const char* kChunkNames[kChunkCount] = {
-    "configuration/box", "configuration/dimensions", "configuration/step", "log/particles/collision_frequency",
-    "log/time",          "particles/N",              "particles/diameter", "particles/position",
-    "particles/typeid",  "particles/types",          "particles/velocity"};
+    "configuration/box",  "configuration/dimensions", "configuration/step", "log/particles/collision_frequency",
+    "log/time",           "particles/N",              "particles/diameter", "particles/image",
+    "particles/position", "particles/typeid",         "particles/types",    "particles/velocity"};
 
 struct IndexEntry {
   std::uint64_t frame, n;
@@ -67,7 +70,7 @@ static_assert(sizeof(Header) == 256);
 std::size_t type_size(std::uint8_t t) {
   switch (t) {
     case kUint8: case kInt8: return 1;
-    case kUint32: case kFloat: return 4;
+    case kUint32: case kInt32: case kFloat: return 4;
     case kUint64: case kDouble: return 8;
   }
   return 0;
@@ -151,6 +154,7 @@ void write_gsd(const RunReader& run, const std::vector<std::int64_t>& frames, co
     std::memcpy(types.data() + k * name_width, type_names[k].data(), type_names[k].size());
 
   std::vector<float> pos(3 * n), vel(3 * n), freq(n);
+  std::vector<std::int32_t> image(run.has_images() ? 3 * n : 0);
   for (std::size_t k = 0; k < frames.size(); ++k) {
     const std::int64_t f = frames[k];
     const auto fr = static_cast<std::uint64_t>(k);
@@ -179,6 +183,11 @@ void write_gsd(const RunReader& run, const std::vector<std::int64_t>& frames, co
     gsd.chunk(fr, kTime, kDouble, 1, 1, &time);
     gsd.chunk(fr, kN, kUint32, 1, 1, &count);
     if (k == 0) gsd.chunk(fr, kDiameter, kFloat, n, 1, diameter.data());
+    if (!image.empty()) {
+      const auto im = run.read_images(f);
+      for (std::size_t i = 0; i < n; ++i) image[3 * i] = im[i][0], image[3 * i + 1] = im[i][1], image[3 * i + 2] = 0;
+      gsd.chunk(fr, kImage, kInt32, n, 3, image.data());
+    }
     gsd.chunk(fr, kPosition, kFloat, n, 3, pos.data());
     if (k == 0) {
       gsd.chunk(fr, kTypeid, kUint32, n, 1, typeid_.data());

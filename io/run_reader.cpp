@@ -40,6 +40,7 @@ class RunReaderImpl {
   std::vector<double> frame_times_, radius_;
   std::vector<int> species_;
   std::vector<std::int64_t> traj_frames_, pair_steps_, pair_offsets_;
+  bool images_ = false;  // periodic run with /particles/hopper/image
   std::map<std::string, Handle, std::less<>> datasets_;  // value datasets by path
 
   hid_t dataset(std::string_view path) const {
@@ -296,6 +297,10 @@ class RunReaderImpl {
     hsize_t nt = open_dataset(tstep, {});
     nt = std::min(nt, open_dataset(fmt::format("{}/value", layout::kPosition), {n, 2}));
     nt = std::min(nt, open_dataset(fmt::format("{}/value", layout::kVelocity), {n, 2}));
+    if (version_ >= 3 && (scene_.periodic_x || scene_.periodic_y)) {
+      nt = std::min(nt, open_dataset(fmt::format("{}/value", layout::kImage), {n, 2}));
+      images_ = true;
+    }
     traj_frames_ = read_all<std::int64_t>(tstep, H5T_NATIVE_INT64, nt);
     for (std::size_t k = 0; k < traj_frames_.size(); ++k)
       if (traj_frames_[k] < 0 || (k > 0 && traj_frames_[k] <= traj_frames_[k - 1])) {
@@ -386,6 +391,25 @@ std::vector<Vec2> RunReader::read_positions(std::int64_t frame) const {
 }
 std::vector<Vec2> RunReader::read_velocities(std::int64_t frame) const {
   return impl_->read_vectors(layout::kVelocity, frame);
+}
+
+bool RunReader::has_images() const { return impl_->images_; }
+
+std::vector<std::array<std::int32_t, 2>> RunReader::read_images(std::int64_t frame) const {
+  const std::string p = fmt::format("{}/value", layout::kImage);
+  if (!impl_->images_)
+    throw Error(fmt::format("{}: no {} (a run {}has no periodic images)", impl_->ctx_, p,
+                            impl_->version_ >= 3 ? "without periodic axes " : "of layout version 2 "));
+  const std::int64_t k = impl_->trajectory_index(frame);
+  std::vector<std::array<std::int32_t, 2>> out(static_cast<std::size_t>(impl_->n_));
+  h5::read_rows(impl_->dataset(p), H5T_NATIVE_INT32, k, 1, out.data(), impl_->ctx_);
+  const bool wraps[2] = {impl_->scene_.periodic_x, impl_->scene_.periodic_y};
+  for (std::size_t i = 0; i < out.size(); ++i)
+    for (int a = 0; a < 2; ++a)
+      if (!wraps[a] && out[i][a] != 0)
+        impl_->damaged(p, fmt::format("frame {} disk {} crossed {} images along the non-periodic {} axis", frame, i,
+                                      out[i][a], a ? "y" : "x"));
+  return out;
 }
 
 std::vector<std::uint32_t> RunReader::read_collisions(std::int64_t frame) const {

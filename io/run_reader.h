@@ -8,6 +8,7 @@
 //   auto vy = run.read_field("vy", first, count);  // count*ny*nx floats
 //
 // CONTRACT (shared with analysis/, render/, app/).
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -61,6 +62,12 @@ class RunReader {
   // Positions and velocities at trajectory frame `frame` (must be in trajectory_frames()).
   std::vector<Vec2> read_positions(std::int64_t frame) const;
   std::vector<Vec2> read_velocities(std::int64_t frame) const;
+  // Periodic runs (layout 3 on): the periodic images each disk has crossed
+  // since t = 0 at trajectory frame `frame`, [disk] = {x, y}: its unwrapped
+  // position is position + image * (width, height); 0 along an axis that is
+  // not periodic. False for runs without periodic axes and older layouts.
+  bool has_images() const;
+  std::vector<std::array<std::int32_t, 2>> read_images(std::int64_t frame) const;
   // Per-disk collision counts of window `frame` (every frame is stored).
   std::vector<std::uint32_t> read_collisions(std::int64_t frame) const;
   // Pair counts of window `frame`; empty vector if pairs were not stored for it.

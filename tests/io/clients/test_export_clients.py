@@ -102,6 +102,36 @@ class ExportClients(unittest.TestCase):
                                               np.float32(d.coll[f] / d.tau))
                 self.assertAlmostEqual(float(frame.log["time"][0]), d.times[f], places=12)
 
+    def test_gsd_periodic_images(self):
+        import gsd.hoomd
+        run = runs.make_run(os.path.join(self.dir, "periodic"), "periodic", duration=2.0)
+        out = os.path.join(self.dir, "periodic.gsd")
+        export(run, out)
+        with h5py.File(run, "r", locking=False) as f:
+            box = f["particles/hopper/box/edges"][()]
+            image = f["particles/hopper/image/value"][()]
+            steps = list(f["particles/hopper/image/step"][()])
+        with gsd.hoomd.open(out, "rb") as traj:
+            frames = list(traj)
+        self.assertEqual([int(fr.configuration.step) for fr in frames], steps)
+        self.assertGreater(np.abs(image[-1]).sum(), 0, "no disk crossed a periodic edge: the test shows nothing")
+        L = np.float32(box)
+        unwrapped = []
+        for k, fr in enumerate(frames):
+            want = np.zeros((image.shape[1], 3), np.int32)
+            want[:, :2] = image[k]
+            np.testing.assert_array_equal(fr.particles.image, want)
+            self.assertTrue(np.all(np.abs(fr.particles.position[:, :2]) <= L / 2 + 1e-4))
+            unwrapped.append(fr.particles.position[:, :2] + fr.particles.image[:, :2] * L)
+        # Unwrapped trajectories are continuous: no disk moves half a box between stored frames.
+        jumps = np.abs(np.diff(np.array(unwrapped), axis=0))
+        self.assertTrue(np.all(jumps < L / 4), f"largest unwrapped step {jumps.max(axis=(0, 1))} of box {L}")
+        # Without periodic axes there is no image chunk: HOOMD's default, 0.
+        walls = os.path.join(self.dir, "walls.gsd")
+        export(self.run_file, walls)
+        with gsd.hoomd.open(walls, "rb") as traj:
+            self.assertFalse(np.any(traj[-1].particles.image))
+
     def test_frame_selection(self):
         import gsd.hoomd
         out = os.path.join(self.dir, "sel.gsd")
