@@ -8,7 +8,7 @@
 
 namespace hopperflow::app {
 
-// Exit statuses of `hopper` (docs/CLI.md).
+// Exit statuses of `hopper` (docs/cli.md).
 struct ExitStatus {
   static constexpr int kOk = 0;
   static constexpr int kError = 1;         // runtime error: bad input file, scene, I/O

@@ -1,10 +1,12 @@
 // hopper — the one executable. main() is the only place that exits.
-// Exit statuses (docs/CLI.md): 0 success, 1 runtime error (bad input, I/O),
+// Exit statuses (docs/cli.md): 0 success, 1 runtime error (bad input, I/O),
 // 2 usage error, 70 internal error, 130 interrupted. Every error line starts
 // "hopper <command>: error:".
 #include <fmt/core.h>
 
 #include <cstdio>
+#include <cstdlib>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -68,6 +70,12 @@ int main(int argc, char** argv) {
   add_figures_command(app);
   add_reproduce_command(app);
   add_export_command(app);
+  // HOPPER_INTERNAL_ERROR (docs/cli.md): a command line that parses fails as a bug would, with an
+  // exception that is not a hopperflow::Error, before its command runs; scripts can test status 70.
+  app.parse_complete_callback([] {
+    if (const char* v = std::getenv("HOPPER_INTERNAL_ERROR"); v && *v)
+      throw std::logic_error(fmt::format("HOPPER_INTERNAL_ERROR={} is set: failing as on a bug", v));
+  });
   std::string first_word;
   const std::string command = command_of(app, argc, argv, &first_word);
   const std::string prefix = command.empty() ? "hopper" : "hopper " + command;

@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """`hopper`'s command-line conventions (docs/cli.md): for a table of command
-lines, the exit status (0 ok, 1 runtime error, 2 usage error) and that every
+lines, the exit status (0 ok, 1 runtime error, 2 usage error, 70 internal
+error through HOPPER_INTERNAL_ERROR) and that every
 error line on stderr starts "hopper <command>: error:"; results go to stdout
 (--json output parses), progress and errors to stderr. (130 on SIGINT is
 checked where the suite interrupts a run: tests/io/clients/runs.py.)"""
@@ -17,8 +18,9 @@ import runs  # noqa: E402
 HOPPER = runs.HOPPER
 
 
-def hopper(*args):
-    return subprocess.run([HOPPER, *map(str, args)], capture_output=True, text=True)
+def hopper(*args, env=None):
+    return subprocess.run([HOPPER, *map(str, args)], capture_output=True, text=True,
+                          env=None if env is None else {**os.environ, **env})
 
 
 class Conventions(unittest.TestCase):
@@ -70,6 +72,26 @@ class Conventions(unittest.TestCase):
                 err = r.stderr.splitlines()
                 self.assertTrue(err and err[0].startswith(prefix), f"{args}: stderr {r.stderr!r}")
                 self.assertEqual(r.stdout, "", f"{args}: errors go to stderr, stdout {r.stdout!r}")
+
+    def test_internal_error_is_70(self):
+        # HOPPER_INTERNAL_ERROR makes a command line that parses fail as a bug would (docs/cli.md).
+        bug = {"HOPPER_INTERNAL_ERROR": "1"}
+        out, gsd = os.path.join(self.dir, "never.h5"), os.path.join(self.dir, "never.gsd")
+        for args, code, prefix in [
+            (["info", self.run_file], 70, "hopper info: error: internal error: HOPPER_INTERNAL_ERROR=1"),
+            (["run", self.scene, "-o", out], 70, "hopper run: error: internal error:"),
+            (["export", self.run_file, "-o", gsd], 70, "hopper export: error: internal error:"),
+            (["run", self.scene], 2, "hopper run: error:"),  # a usage error stays a usage error
+        ]:
+            with self.subTest(args=args):
+                r = hopper(*args, env=bug)
+                self.assertEqual(r.returncode, code, r.stderr)
+                self.assertTrue(r.stderr.startswith(prefix), r.stderr)
+                self.assertEqual(r.stdout, "")
+        for f in (out, out + ".part", gsd):
+            self.assertFalse(os.path.exists(f), f"{f}: the command must not have run")
+        self.assertEqual(hopper("--version", env=bug).returncode, 0)
+        self.assertEqual(hopper("info", self.run_file, env={"HOPPER_INTERNAL_ERROR": ""}).returncode, 0)
 
     def test_help_and_version_are_results(self):
         for args in (["--help"], ["--version"], ["run", "--help"], ["export", "--help"]):
