@@ -15,6 +15,7 @@
 #include "core/error.h"
 #include "io/h5.h"
 #include "io/layout.h"
+#include "io/undo_journal.h"
 
 namespace hopperflow::io {
 namespace fs = std::filesystem;
@@ -91,6 +92,7 @@ OutputClaim::OutputClaim(fs::path path, bool force)
       // A run killed in its first moments leaves an HDF5 file that does not open yet.
       if (!has_hdf5_signature(part_)) refuse("exists and is not a hopperflow run file: refusing to replace it");
       if (!force_) refuse("holds the frames of an interrupted run: move it away, or pass --force to replace it");
+      undo_journal::remove(part_);  // it belongs to the contents being replaced
       if (ftruncate(fd, 0) != 0) refuse(fmt::format("cannot truncate: {}", std::strerror(errno)));
     }
     fd_ = fd;

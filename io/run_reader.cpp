@@ -4,14 +4,17 @@
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <thread>
 
 #include "core/error.h"
 #include "io/h5.h"
 #include "io/layout.h"
+#include "io/undo_journal.h"
 #include "scene/scene_parser.h"
 
 namespace hopperflow::io {
@@ -22,10 +25,14 @@ class RunReaderImpl {
  public:
   explicit RunReaderImpl(const fs::path& path) : path_(path), ctx_(path.string()) {
     h5::silence_errors();
-    open_file();
-    check_format();
-    read_parameters();
-    read_layout();
+    try {
+      open_file();
+      check_format();
+      read_parameters();
+      read_layout();
+    } catch (const Error& e) {
+      rethrow_if_live(e);
+    }
   }
 
   fs::path path_;
@@ -77,7 +84,7 @@ class RunReaderImpl {
   std::vector<Vec2> read_vectors(const char* element, std::int64_t frame) const {
     std::int64_t k = trajectory_index(frame);
     std::vector<float> raw(2 * static_cast<std::size_t>(n_));
-    h5::read_rows(dataset(fmt::format("{}/value", element)), H5T_NATIVE_FLOAT, k, 1, raw.data(), ctx_);
+    read_rows(dataset(fmt::format("{}/value", element)), H5T_NATIVE_FLOAT, k, 1, raw.data());
     std::vector<Vec2> out(static_cast<std::size_t>(n_));
     for (std::size_t i = 0; i < out.size(); ++i) {
       if (!std::isfinite(raw[2 * i]) || !std::isfinite(raw[2 * i + 1]))
@@ -102,6 +109,24 @@ class RunReaderImpl {
                : "";
   }
 
+  // A running writer's flush can change the file under a reader: say so
+  // rather than calling the file damaged. Called inside a catch block.
+  [[noreturn]] void rethrow_if_live(const Error& e) const {
+    if (undo_journal::writer_running(path_))
+      throw Error(fmt::format("{} [{} is being written by a running hopper run, whose flush changed it while it was "
+                              "read: run the command again, or wait for the run to end]",
+                              e.what(), path_.string()));
+    throw;
+  }
+
+  void read_rows(hid_t dset, hid_t mem_type, hsize_t first, hsize_t count, void* out) const {
+    try {
+      h5::read_rows(dset, mem_type, first, count, out, ctx_);
+    } catch (const Error& e) {
+      rethrow_if_live(e);
+    }
+  }
+
   [[noreturn]] void damaged(std::string_view dataset, const std::string& what) const {
     throw Error(fmt::format("{}: damaged: {} {}", ctx_, dataset, what));
   }
@@ -123,6 +148,10 @@ class RunReaderImpl {
     std::ifstream(path_, std::ios::binary).read(sig, 8);
     if (std::memcmp(sig, "\x89HDF\r\n\x1a\n", 8) != 0)
       throw Error(fmt::format("{}: not a hopperflow run file (not an HDF5 file)", ctx_));
+    // A writer killed inside a flush left the bytes that restore its last flush;
+    // a live writer in the middle of a flush is given a moment to finish it.
+    for (int wait = 0; undo_journal::recover(path_) == undo_journal::Recovery::writer_running && wait < 250; ++wait)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
     // No file lock: a running `hopper run` holds one on its .part, and reading
     // what it last flushed (every 50 frames) is the point of an unfinished file.
     Handle fapl(H5Pcreate(H5P_FILE_ACCESS));
@@ -212,7 +241,7 @@ class RunReaderImpl {
     Handle d(h5::check(H5Dopen2(file_.get(), edges.c_str(), H5P_DEFAULT), ctx_, fmt::format("cannot open {}", edges)));
     if (h5::dataset_dims(d.get(), ctx_) != std::vector<hsize_t>{2}) damaged(edges, "is not float64[2]");
     double e[2] = {0, 0};
-    h5::read_rows(d.get(), H5T_NATIVE_DOUBLE, 0, 2, e, ctx_);
+    read_rows(d.get(), H5T_NATIVE_DOUBLE, 0, 2, e);
     for (double v : e)
       if (!std::isfinite(v) || v <= 0) damaged(edges, fmt::format("= [{}, {}]: box edges must be positive", e[0], e[1]));
     if (e[0] != scene_.width || e[1] != scene_.height)
@@ -223,7 +252,7 @@ class RunReaderImpl {
   template <class T>
   std::vector<T> read_all(const std::string& path, hid_t mem_type, hsize_t rows) {
     std::vector<T> v(rows);
-    h5::read_rows(dataset(path), mem_type, 0, rows, v.data(), ctx_);
+    read_rows(dataset(path), mem_type, 0, rows, v.data());
     return v;
   }
 
@@ -378,7 +407,7 @@ std::vector<float> RunReader::read_field(std::string_view name, std::int64_t fir
     throw Error(fmt::format("{}: field frames [{}, {}) out of range (the file holds {} frames)", impl_->ctx_, first,
                             first + count, impl_->frames_));
   std::vector<float> out(static_cast<std::size_t>(count) * impl_->grid_.size());
-  h5::read_rows(impl_->dataset(p), H5T_NATIVE_FLOAT, first, count, out.data(), impl_->ctx_);
+  impl_->read_rows(impl_->dataset(p), H5T_NATIVE_FLOAT, first, count, out.data());
   for (std::size_t k = 0; k < out.size(); ++k)
     if (!std::isfinite(out[k]))
       impl_->damaged(p, fmt::format("frame {} box {} = {} is not finite", first + static_cast<std::int64_t>(k / impl_->grid_.size()),
@@ -415,8 +444,7 @@ std::vector<std::array<std::int32_t, 2>> RunReader::read_images(std::int64_t fra
 std::vector<std::uint32_t> RunReader::read_collisions(std::int64_t frame) const {
   impl_->check_frame(frame);
   std::vector<std::uint32_t> out(static_cast<std::size_t>(impl_->n_));
-  h5::read_rows(impl_->dataset(fmt::format("{}/value", layout::kCollisions)), H5T_NATIVE_UINT32, frame, 1, out.data(),
-                impl_->ctx_);
+  impl_->read_rows(impl_->dataset(fmt::format("{}/value", layout::kCollisions)), H5T_NATIVE_UINT32, frame, 1, out.data());
   return out;
 }
 
@@ -432,8 +460,8 @@ std::vector<PairCount> RunReader::read_pairs(std::int64_t frame) const {
   const char* names[3] = {"i", "j", "count"};
   for (int c = 0; c < 3; ++c) {
     col[c].resize(n);
-    h5::read_rows(impl_->dataset(fmt::format("{}/{}", impl_->pairs_group(), names[c])), H5T_NATIVE_UINT32, a, b - a,
-                  col[c].data(), impl_->ctx_);
+    impl_->read_rows(impl_->dataset(fmt::format("{}/{}", impl_->pairs_group(), names[c])), H5T_NATIVE_UINT32, a, b - a,
+                  col[c].data());
   }
   std::vector<PairCount> out(n);
   const auto disks = static_cast<std::uint64_t>(impl_->n_);
@@ -452,7 +480,7 @@ std::vector<double> RunReader::read_series(std::string_view name) const {
     if (s != name) continue;
     std::vector<double> out(static_cast<std::size_t>(impl_->frames_));
     const std::string p = fmt::format("{}/{}/value", layout::kObservables, name);
-    h5::read_rows(impl_->dataset(p), H5T_NATIVE_DOUBLE, 0, impl_->frames_, out.data(), impl_->ctx_);
+    impl_->read_rows(impl_->dataset(p), H5T_NATIVE_DOUBLE, 0, impl_->frames_, out.data());
     for (std::size_t k = 0; k < out.size(); ++k)
       if (!std::isfinite(out[k])) impl_->damaged(p, fmt::format("frame {} = {} is not finite", k, out[k]));
     return out;
@@ -463,7 +491,7 @@ std::vector<double> RunReader::read_series(std::string_view name) const {
 std::vector<double> RunReader::read_system_stress() const {
   std::vector<double> out(4 * static_cast<std::size_t>(impl_->frames_));
   const std::string p = fmt::format("{}/value", layout::kSystemStress);
-  h5::read_rows(impl_->dataset(p), H5T_NATIVE_DOUBLE, 0, impl_->frames_, out.data(), impl_->ctx_);
+  impl_->read_rows(impl_->dataset(p), H5T_NATIVE_DOUBLE, 0, impl_->frames_, out.data());
   for (std::size_t k = 0; k < out.size(); ++k)
     if (!std::isfinite(out[k])) impl_->damaged(p, fmt::format("frame {} = {} is not finite", k / 4, out[k]));
   return out;
@@ -490,8 +518,8 @@ Frame RunReader::read_frame(std::int64_t frame) const {
   }
   double values[std::size(layout::kSeriesNames)];
   for (std::size_t k = 0; k < std::size(layout::kSeriesNames); ++k)
-    h5::read_rows(impl_->dataset(fmt::format("{}/{}/value", layout::kObservables, layout::kSeriesNames[k])),
-                  H5T_NATIVE_DOUBLE, frame, 1, &values[k], impl_->ctx_);
+    impl_->read_rows(impl_->dataset(fmt::format("{}/{}/value", layout::kObservables, layout::kSeriesNames[k])),
+                  H5T_NATIVE_DOUBLE, frame, 1, &values[k]);
   Diagnostics& d = f.diag;
   d.kinetic_energy = values[0];
   d.potential_energy = values[1];
@@ -502,8 +530,7 @@ Frame RunReader::read_frame(std::int64_t frame) const {
   d.reflections = static_cast<std::uint64_t>(values[6]);
   d.reinsertions = static_cast<std::uint64_t>(values[7]);
   d.window_collisions = static_cast<std::uint64_t>(values[8]);
-  h5::read_rows(impl_->dataset(fmt::format("{}/value", layout::kSystemStress)), H5T_NATIVE_DOUBLE, frame, 1, d.stress,
-                impl_->ctx_);
+  impl_->read_rows(impl_->dataset(fmt::format("{}/value", layout::kSystemStress)), H5T_NATIVE_DOUBLE, frame, 1, d.stress);
   return f;
 }
 

@@ -13,6 +13,7 @@
 #include "io/h5.h"
 #include "io/layout.h"
 #include "io/output_claim.h"
+#include "io/undo_journal.h"
 #include "scene/scene_values.h"
 
 namespace hopperflow::io {
@@ -124,7 +125,7 @@ class RunWriterImpl {
       create_elements();
       flush_columns();
       write_status(false, RunStatus{});
-      h5::check_status(H5Fflush(file_.get(), H5F_SCOPE_GLOBAL), ctx_, "cannot flush (disk full?)");
+      flush_file();
     });
   }
 
@@ -206,14 +207,15 @@ class RunWriterImpl {
 
  private:
   // Free space is never reused and metadata is written only at a flush, so
-  // a kill between flushes leaves the last flushed state intact (RUNFILE.md).
+  // a kill between flushes leaves the last flushed state intact; the undo
+  // journal restores it after a kill inside a flush (docs/run-file.md).
   static Handle file_creation() {
     Handle fcpl(H5Pcreate(H5P_FILE_CREATE));
     H5Pset_file_space_strategy(fcpl.get(), H5F_FSPACE_STRATEGY_NONE, false, 1);
     return fcpl;
   }
   static Handle file_access() {
-    Handle fapl(H5Pcreate(H5P_FILE_ACCESS));
+    Handle fapl = undo_journal::file_access();
     H5Pset_file_locking(fapl.get(), false, true);  // OutputClaim holds the lock
     H5AC_cache_config_t mdc{};
     mdc.version = H5AC__CURR_CACHE_CONFIG_VERSION;
@@ -455,7 +457,13 @@ class RunWriterImpl {
     st.collisions = last_.collisions;
     st.stop_reason = "running (or killed)";
     write_status(false, st);
+    flush_file();
+  }
+
+  // A completed flush is committed: from now on a kill leaves exactly this state.
+  void flush_file() {
     h5::check_status(H5Fflush(file_.get(), H5F_SCOPE_GLOBAL), ctx_, "cannot flush (disk full?)");
+    undo_journal::commit(file_.get(), ctx_);
   }
 
   void write_status(bool complete, const RunStatus& st) {
@@ -480,7 +488,7 @@ class RunWriterImpl {
     if (status.events == 0) status.events = last_.events;
     if (status.collisions == 0) status.collisions = last_.collisions;
     write_status(complete, status);
-    h5::check_status(H5Fflush(file_.get(), H5F_SCOPE_GLOBAL), ctx_, "cannot flush (disk full?)");
+    flush_file();
     // Close every object before the file so the file really closes; each close is checked.
     for (AppendColumn* c : {&frame_step_, &frame_time_, &collisions_.value, &position_.value, &velocity_.value,
                             &image_.value, &traj_step_, &traj_time_, &stress_.value, &pair_step_, &pair_offset_, &pair_i_, &pair_j_,
@@ -493,6 +501,7 @@ class RunWriterImpl {
     for (auto& e : fields_) h5::close(e.group, ctx_);
     h5::close(pairs_group_, ctx_);
     h5::close(file_, ctx_);
+    undo_journal::remove(part_);
   }
 
   struct Last {

@@ -5,14 +5,20 @@
 #include <gtest/gtest.h>
 #include <hdf5.h>
 #include <signal.h>
+#include <sched.h>
+#include <sys/mount.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
+#include <sys/syscall.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <fmt/core.h>
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -143,41 +149,118 @@ TEST_F(RunFileSafety, OnlyRunFilesAreReplacedAndOnlyWithForce) {
   EXPECT_EQ(slurp(cut.string() + ".part"), partial);
 }
 
-// A full file system, made by a file-size limit (RLIMIT_FSIZE) in a child:
-// the failing write throws, the .part is never renamed, nothing is complete.
-TEST_F(RunFileSafety, FullFileSystemStopsTheWriterAndNeverCompletes) {
-  SceneDesc s = small_scene();
-  fs::path p = dir_ / "full.h5";
-  pid_t pid = fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    signal(SIGXFSZ, SIG_IGN);
-    rlimit lim{40 * 1024, 40 * 1024};
-    setrlimit(RLIMIT_FSIZE, &lim);
-    try {
-      io::RunWriter w(p, s, testdata::synthetic_radius(s), testdata::synthetic_species(s));
-      for (int k = 0; k < 5000; ++k) w.append(synthetic_frame(s, k));
-      io::RunStatus st;
-      st.frames = 5000;
-      w.finish(st);
-    } catch (const Error& e) {
-      const std::string what = e.what();
-      _exit(what.find("File too large") != std::string::npos && what.find(p.string() + ".part") != std::string::npos ? 3 : 4);
+// What a .part left by a failed write must hold: not complete, exactly the
+// frames of its last flush, all readable. Returns "" or what is wrong.
+std::string check_left_part(const fs::path& part, const SceneDesc& s) {
+  std::string wrong;
+  std::string err = error_of([&] {
+    io::RunReader r(part);
+    if (r.status().complete || r.frame_count() != r.status().frames || r.frame_count() % 50 != 0)
+      wrong = fmt::format("complete = {}, {} frames, status says {}", r.status().complete, r.frame_count(),
+                          r.status().frames);
+    read_everything(r);
+    for (std::int64_t k = 0; k < r.frame_count(); ++k)
+      if (r.read_collisions(k) != synthetic_frame(s, k).collisions) wrong = fmt::format("frame {} differs", k);
+  });
+  return err != "(no error)" ? err : wrong;
+}
+
+// Writes frames to `p` until a write fails; exit status 0 if the failure names
+// the .part and contains `cause`, 1 if it does not, 2 if nothing failed.
+[[noreturn]] void write_until_full(const fs::path& p, const SceneDesc& s, const char* cause) {
+  try {
+    io::RunWriter w(p, s, testdata::synthetic_radius(s), testdata::synthetic_species(s));
+    for (int k = 0; k < 100000; ++k) w.append(synthetic_frame(s, k));
+    io::RunStatus st;
+    st.frames = 100000;
+    w.finish(st);
+  } catch (const Error& e) {
+    const std::string what = e.what();
+    if (what.find(cause) == std::string::npos || what.find(p.string() + ".part") == std::string::npos) {
+      std::fprintf(stderr, "%s\n", what.c_str());
+      _exit(1);
     }
     _exit(0);
   }
+  _exit(2);
+}
+
+// A full file system, made by a file-size limit (RLIMIT_FSIZE) in a child, at
+// many sizes so that the failing write falls inside flushes too: the failing
+// write throws, the .part is never renamed, and it reopens with the frames of
+// its last flush.
+TEST_F(RunFileSafety, FullFileSystemStopsTheWriterAndNeverCompletes) {
+  SceneDesc s = small_scene();
+  int with_frames = 0;
+  for (rlim_t limit = 16 * 1024; limit <= 1024 * 1024; limit += 21 * 1024) {
+    fs::path p = dir_ / fmt::format("full{}.h5", limit), part = p.string() + ".part";
+    pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      signal(SIGXFSZ, SIG_IGN);
+      rlimit lim{limit, limit};
+      setrlimit(RLIMIT_FSIZE, &lim);
+      write_until_full(p, s, "File too large");
+    }
+    int status = 0;
+    waitpid(pid, &status, 0);
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 0) << "limit " << limit << ": 1: the message lacks the file or the cause, 2: no failure";
+    EXPECT_FALSE(fs::exists(p));
+    ASSERT_TRUE(fs::exists(part));
+    const std::string wrong = check_left_part(part, s);
+    if (wrong.find("killed before its first flush") == std::string::npos) {
+      EXPECT_EQ(wrong, "") << "limit " << limit;
+      with_frames += wrong.empty() && io::RunReader(part).frame_count() > 0;
+    }
+  }
+  EXPECT_GT(with_frames, 10);
+}
+
+// A really full file system: small tmpfs file systems, mounted in a private
+// mount namespace of a child (skipped where mounting is not allowed). The
+// writer fails with the system's message; the .part left on the full file
+// system reopens with exactly the frames of its last flush.
+TEST_F(RunFileSafety, FullTmpfsLeavesAPartThatReopens) {
+  SceneDesc s = small_scene();
+  const fs::path mnt = dir_ / "small";
+  fs::create_directories(mnt);
+  constexpr int kNoMount = 77;
+  int fds[2];
+  ASSERT_EQ(pipe(fds), 0);
+  pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    close(fds[0]);
+    if (unshare(CLONE_NEWNS) != 0 || mount(nullptr, "/", nullptr, MS_REC | MS_PRIVATE, nullptr) != 0) _exit(kNoMount);
+    std::string report;
+    for (int kib = 64; kib <= 1024; kib += 32) {
+      if (mount("tmpfs", mnt.c_str(), "tmpfs", 0, fmt::format("size={}k", kib).c_str()) != 0) _exit(kNoMount);
+      const fs::path p = mnt / "full.h5";
+      pid_t writer = fork();
+      if (writer == 0) write_until_full(p, s, "No space left on device");
+      int ws = 0;
+      waitpid(writer, &ws, 0);
+      std::string wrong = !WIFEXITED(ws) || WEXITSTATUS(ws) != 0 ? "the writer did not fail with its cause"
+                                                                  : check_left_part(p.string() + ".part", s);
+      if (wrong.find("killed before its first flush") != std::string::npos) wrong.clear();
+      if (!wrong.empty()) report += fmt::format("{} KiB: {}\n", kib, wrong);
+      umount(mnt.c_str());
+    }
+    if (write(fds[1], report.data(), report.size()) != static_cast<ssize_t>(report.size())) _exit(3);
+    _exit(0);
+  }
+  close(fds[1]);
+  std::string report;
+  char buf[512];
+  for (ssize_t n; (n = read(fds[0], buf, sizeof buf)) > 0;) report.append(buf, static_cast<std::size_t>(n));
+  close(fds[0]);
   int status = 0;
   waitpid(pid, &status, 0);
   ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 3) << "3: the write failed with a message naming the file and the cause";
-  EXPECT_FALSE(fs::exists(p));
-  EXPECT_TRUE(fs::exists(p.string() + ".part"));
-  // Whatever the .part holds, it is not marked complete.
-  try {
-    io::RunReader r(p.string() + ".part");
-    EXPECT_FALSE(r.status().complete);
-  } catch (const Error&) {
-  }
+  if (WEXITSTATUS(status) == kNoMount) GTEST_SKIP() << "mounting a tmpfs is not allowed here";
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  EXPECT_EQ(report, "");
 }
 
 // SIGKILL at random moments of a writer that flushes every 50 frames: every
@@ -219,6 +302,133 @@ TEST_F(RunFileSafety, KillAtRandomMomentsKeepsEveryFlushedFrame) {
     }
   }
   EXPECT_GT(with_frames, 3);
+}
+
+// Every write system call of this process, counted, so that a child can be
+// killed right after any chosen one of them: inside a flush as well as between
+// flushes, and in the middle of one write (Linux may cut a write short when a
+// fatal signal arrives). HDF5's file driver writes with pwrite.
+std::atomic<long> g_writes{0};
+long g_kill_after = 0;          // SIGKILL after this many writes; 0: never
+bool g_cut_last = false;        // of that last write, only the first half
+
+}  // namespace
+
+extern "C" ssize_t pwrite(int fd, const void* buf, std::size_t n, off_t offset) {
+  const long k = ++g_writes;
+  if (g_kill_after > 0 && k == g_kill_after) {
+    if (syscall(SYS_pwrite64, fd, buf, g_cut_last ? n / 2 : n, offset) < 0) _exit(2);
+    raise(SIGKILL);
+  }
+  return syscall(SYS_pwrite64, fd, buf, n, offset);
+}
+
+namespace {
+
+// SIGKILL after each write of a writer's first flushes (every one of them,
+// inside flushes and between; every other one cut in half): every .part
+// either says nothing was flushed yet (killed inside the first flush) or reads
+// back exactly the frames of the last completed flush.
+TEST_F(RunFileSafety, KillAfterAnyWriteKeepsEveryFlushedFrame) {
+  SceneDesc s = small_scene("[fields]\nbox = 2\n");
+  constexpr int kFrames = 110, kEvery = 50;  // flushes at frames 50 and 100
+  const auto write_frames = [&](const fs::path& p) {
+    io::RunWriter w(p, s, testdata::synthetic_radius(s), testdata::synthetic_species(s));
+    for (int k = 0; k < kFrames; ++k) w.append(synthetic_frame(s, k));
+  };
+  // A complete pass, counting writes: where each flush ends.
+  std::vector<long> flushed_at;  // write count when flush m (m = 0: the constructor's) returned
+  {
+    fs::path p = dir_ / "count.h5";
+    const long w0 = g_writes;
+    io::RunWriter w(p, s, testdata::synthetic_radius(s), testdata::synthetic_species(s));
+    flushed_at.push_back(g_writes - w0);
+    for (int k = 0; k < kFrames; ++k) {
+      w.append(synthetic_frame(s, k));
+      if ((k + 1) % kEvery == 0) flushed_at.push_back(g_writes - w0);
+    }
+  }
+  const long last = flushed_at.back();
+  ASSERT_GT(last, 10);
+  int trials = 0, none_flushed = 0;
+  for (long kill_after = 1; kill_after <= last; ++kill_after) {
+    const bool half = kill_after % 2 == 0;
+    fs::path p = dir_ / fmt::format("w{}{}.h5", kill_after, half ? "h" : ""), part = p.string() + ".part";
+    pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      g_writes = 0;
+      g_kill_after = kill_after;
+      g_cut_last = half;
+      write_frames(p);
+      _exit(3);  // not reached: the kill comes first
+    }
+    int status = 0;
+    waitpid(pid, &status, 0);
+    ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << "write " << kill_after;
+    ++trials;
+    // Flushes committed before the kill (a flush commits after its last write).
+    const auto done = std::lower_bound(flushed_at.begin(), flushed_at.end(), kill_after) - flushed_at.begin();
+    std::string err = error_of([&] {
+      io::RunReader r(part);
+      EXPECT_FALSE(r.status().complete);
+      EXPECT_EQ(r.frame_count(), r.status().frames) << part;
+      // Exactly the frames of the last committed flush.
+      EXPECT_EQ(r.frame_count(), std::max<std::int64_t>(done - 1, 0) * kEvery) << part;
+      read_everything(r);
+      for (std::int64_t k = 0; k < r.frame_count(); ++k) {
+        ASSERT_EQ(r.read_collisions(k), synthetic_frame(s, k).collisions) << part << " frame " << k;
+        ASSERT_EQ(r.read_field("phi", k, 1).front(), static_cast<float>(synthetic_frame(s, k).fields.phi.front()));
+        ASSERT_EQ(r.has_pairs(k), k % 2 == 0) << part << " frame " << k;
+        if (k % 2 == 0) {
+          ASSERT_EQ(r.read_pairs(k), synthetic_frame(s, k).pairs) << part << " frame " << k;
+        }
+      }
+    });
+    if (err != "(no error)") {
+      EXPECT_EQ(done, 0) << "killed after write " << kill_after << (half ? " (half written)" : "")
+                         << ", after flush " << done - 1 << ": " << err;
+      EXPECT_NE(err.find("killed before its first flush"), std::string::npos) << err;
+      ++none_flushed;
+    }
+    fs::remove(part);
+  }
+  RecordProperty("kills", trials);
+  EXPECT_LT(none_flushed, trials / 4);
+}
+
+// Reading a .part while its writer runs and flushes: every read either
+// succeeds with the right values or says that a running writer changed the
+// file (never "damaged" alone, never a wrong value).
+TEST_F(RunFileSafety, ReadingAPartWhileItIsWrittenSucceedsOrSaysWhy) {
+  SceneDesc s = small_scene("[fields]\nbox = 0.5\n");
+  fs::path p = dir_ / "live.h5", part = p.string() + ".part";
+  pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    io::RunWriter w(p, s, testdata::synthetic_radius(s), testdata::synthetic_species(s));
+    for (int k = 0;; ++k) w.append(synthetic_frame(s, k));
+  }
+  int read_ok = 0, said_live = 0;
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(3);
+  while (std::chrono::steady_clock::now() < end) {
+    std::string err = error_of([&] {
+      io::RunReader r(part);
+      read_everything(r);
+      for (std::int64_t k = std::max<std::int64_t>(r.frame_count() - 3, 0); k < r.frame_count(); ++k)
+        ASSERT_EQ(r.read_collisions(k), synthetic_frame(s, k).collisions) << "frame " << k;
+      read_ok += r.frame_count() > 0;
+    });
+    if (err == "(no error)") continue;
+    if (err.find("no such file") != std::string::npos || err.find("empty file") != std::string::npos) continue;
+    EXPECT_NE(err.find("is being written by a running hopper run"), std::string::npos) << err;
+    ++said_live;
+  }
+  kill(pid, SIGKILL);
+  waitpid(pid, nullptr, 0);
+  RecordProperty("reads_ok", read_ok);
+  RecordProperty("reads_refused", said_live);
+  EXPECT_GT(read_ok, 0);
 }
 
 TEST_F(RunFileSafety, AFifoIsRefusedWithoutBlocking) {
