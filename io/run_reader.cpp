@@ -431,7 +431,7 @@ std::vector<std::array<std::int32_t, 2>> RunReader::read_images(std::int64_t fra
                             impl_->version_ >= 3 ? "without periodic axes " : "of layout version 2 "));
   const std::int64_t k = impl_->trajectory_index(frame);
   std::vector<std::array<std::int32_t, 2>> out(static_cast<std::size_t>(impl_->n_));
-  h5::read_rows(impl_->dataset(p), H5T_NATIVE_INT32, k, 1, out.data(), impl_->ctx_);
+  impl_->read_rows(impl_->dataset(p), H5T_NATIVE_INT32, k, 1, out.data());
   const bool wraps[2] = {impl_->scene_.periodic_x, impl_->scene_.periodic_y};
   for (std::size_t i = 0; i < out.size(); ++i)
     for (int a = 0; a < 2; ++a)
