@@ -1,9 +1,5 @@
 #include "engine/boundary.h"
 
-#include <fmt/core.h>
-
-#include "core/error.h"
-
 namespace hopperflow::engine {
 
 Boundary::Boundary(const SceneDesc& s)
@@ -14,8 +10,7 @@ Boundary::Boundary(const SceneDesc& s)
       lid_(s.lid && !s.periodic_y),
       hopper_(s.has_outlet()),
       funnel_(has_funnel(s)) {
-  if (funnel_ && px_)
-    throw Error(fmt::format("hopper.funnel_angle = {} needs side walls (box.periodic_x = false)", s.funnel_angle));
+  // A funnel needs side walls; scene::validate, which the engine applies first, refuses one without.
   // Floor contact under gravity: keep a minimal bounce (0.1 u_cut) so resting
   // disks cost a bounded number of events (see collision_rules.h).
   const double min_speed = s.u_cut > 0 ? 0.1 * s.u_cut : 1e-6;

@@ -41,7 +41,7 @@ inline double positive_part(double x) { return _mm_cvtsd_f64(_mm_max_sd(_mm_set_
 class Boundary {
  public:
   Boundary() = default;
-  // Throws hopperflow::Error for a funnel without side walls.
+  // For a scene that passed scene::validate (e.g. a funnel has side walls).
   explicit Boundary(const SceneDesc& s);
 
   bool periodic_x() const { return px_; }

@@ -314,9 +314,9 @@ class Painter {
     grid.dx = (m.x1 - m.x0) / m.nx, grid.dy = (m.y1 - m.y0) / m.ny;
     grid.x0 = m.x0 + grid.dx / 2, grid.y0 = m.y0 + grid.dy / 2;
     grid.values = m.values;
-    for (std::size_t k = 1; k + 1 < edges.size(); ++k) {
-      bool zero = m.diverging && std::abs(edges[k]) < 1e-12 * (edges.back() - edges.front());
-      for (const auto& line : render::isolines(grid, edges[k])) {
+    for (std::size_t e = 1; e + 1 < edges.size(); ++e) {
+      bool zero = m.diverging && std::abs(edges[e]) < 1e-12 * (edges.back() - edges.front());
+      for (const auto& line : render::isolines(grid, edges[e])) {
         std::vector<Vec2> pts;
         for (Vec2 q : line) pts.push_back({p.x.to_px(q.x), p.y.to_px(q.y)});
         path(pts, u(zero ? 2.0 : 1.2), {0.1f, 0.1f, 0.1f, zero ? 0.6f : 0.35f}, Line::Solid, b);

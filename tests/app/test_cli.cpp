@@ -15,6 +15,7 @@
 
 #include "io/run_reader.h"
 #include "tests/app/cli_support.h"
+#include "tests/support/temp_dir_test.h"
 
 extern char** environ;
 namespace fs = std::filesystem;
@@ -26,21 +27,13 @@ using test::Result;
 Result sh(const std::string& args) { return test::hopper(args); }
 using test::tiny_scene;
 
-class Cli : public ::testing::Test {
+class Cli : public test::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           fmt::format("hopper-cli-{}-{}", getpid(), ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
   fs::path write_scene(const std::string& name, const std::string& text) {
     fs::path p = dir_ / name;
     std::ofstream(p) << text;
     return p;
   }
-  fs::path dir_;
 };
 
 // The run file, `info --json` and `--version` name the commit and build flags of the hopper.

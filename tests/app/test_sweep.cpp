@@ -14,6 +14,7 @@
 
 #include "io/run_reader.h"
 #include "tests/app/cli_support.h"
+#include "tests/support/temp_dir_test.h"
 
 namespace fs = std::filesystem;
 using namespace hopperflow;
@@ -31,16 +32,12 @@ std::string read(const fs::path& p) {
   return s.str();
 }
 
-class Sweep : public ::testing::Test {
+class Sweep : public test::TempDirTest {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           fmt::format("hopper-sweep-{}-{}", getpid(), ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    TempDirTest::SetUp();
     std::ofstream(dir_ / "tiny.toml") << test::tiny_scene(5);
   }
-  void TearDown() override { fs::remove_all(dir_); }
   std::string spec() const {
     return fmt::format("--scene {} --openings 3,3.5 --seeds 1,2 --duration 2 --quiet", (dir_ / "tiny.toml").string());
   }
@@ -59,7 +56,6 @@ class Sweep : public ::testing::Test {
     }
     EXPECT_GE(compared, 5u);
   }
-  fs::path dir_;
 };
 
 TEST_F(Sweep, PlanWritesThePlanAndNothingElse) {

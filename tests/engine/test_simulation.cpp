@@ -329,6 +329,22 @@ TEST(Simulation, FunnelHopperFlowsWithoutOverlapsOrWallPenetration) {
   EXPECT_NEAR(e1 / e0, 1.0, 1e-9) << e0 << " " << e1;
 }
 
+// A funnel ends at the side walls: a scene built in code without them is refused by the scene rules
+// the engine applies (scene::validate), with the parser's message.
+TEST(Simulation, FunnelWithoutSideWallsIsRefused) {
+  SceneDesc s = paper_hopper(1.0);
+  s.funnel_angle = 30;
+  s.periodic_x = true;
+  try {
+    Simulation sim(s);
+    ADD_FAILURE() << "a funnel between periodic x edges was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("hopper.funnel_angle = 30 needs side walls (box.periodic_x = false)"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 // The neighbour-box half-width only trades list length against rebuilds: a
 // collision missed by too small or too large a box would move disks by O(1).
 // From the same start the trajectories agree to round-off growth (~1e-11

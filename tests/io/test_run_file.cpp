@@ -16,6 +16,7 @@
 #include "io/run_writer.h"
 #include "scene/scene_values.h"
 #include "tests/support/synthetic_frames.h"
+#include "tests/support/temp_dir_test.h"
 
 namespace fs = std::filesystem;
 using namespace hopperflow;
@@ -24,30 +25,13 @@ using hopperflow::testdata::synthetic_frame;
 
 namespace {
 
-class RunFileTest : public ::testing::Test {
+class RunFileTest : public test::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           fmt::format("hopper-io-{}-{}", getpid(), ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   // Writes frames [0, frames) of the synthetic run; finishes if `complete`.
   fs::path write_run(const std::string& name, std::int64_t frames, bool complete, const SceneDesc& s,
                      bool force = false) {
     fs::path p = dir_ / name;
-    io::RunWriter w(p, s, testdata::synthetic_radius(s), testdata::synthetic_species(s), force);
-    for (std::int64_t k = 0; k < frames; ++k) w.append(synthetic_frame(s, k));
-    io::RunStatus st;
-    st.frames = frames;
-    st.sim_time = static_cast<double>(frames) * s.tau;
-    st.events = 1000 * static_cast<std::uint64_t>(frames);
-    st.collisions = 800 * static_cast<std::uint64_t>(frames);
-    st.wall_seconds = 1.5;
-    if (complete) w.finish(st);
-    else st.stop_reason = "test stop", w.close_incomplete(st);
+    testdata::write_synthetic_run(p, frames, s, complete, force);
     return p;
   }
 
@@ -61,7 +45,6 @@ class RunFileTest : public ::testing::Test {
     return "(no error)";
   }
 
-  fs::path dir_;
 };
 
 void expect_same_scene(const SceneDesc& a, const SceneDesc& b) {

@@ -31,6 +31,7 @@
 #include "io/run_reader.h"
 #include "io/run_writer.h"
 #include "tests/support/synthetic_frames.h"
+#include "tests/support/temp_dir_test.h"
 
 namespace fs = std::filesystem;
 using namespace hopperflow;
@@ -63,27 +64,13 @@ void read_everything(const io::RunReader& r) {
   r.read_system_stress();
 }
 
-class RunFileSafety : public ::testing::Test {
+class RunFileSafety : public test::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           fmt::format("hopper-safety-{}-{}", getpid(), ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   fs::path write_run(const std::string& name, std::int64_t frames, const SceneDesc& s, bool force = false) {
     fs::path p = dir_ / name;
-    io::RunWriter w(p, s, testdata::synthetic_radius(s), testdata::synthetic_species(s), force);
-    for (std::int64_t k = 0; k < frames; ++k) w.append(synthetic_frame(s, k));
-    io::RunStatus st;
-    st.frames = frames;
-    st.sim_time = static_cast<double>(frames) * s.tau;
-    w.finish(st);
+    testdata::write_synthetic_run(p, frames, s, true, force);
     return p;
   }
-  fs::path dir_;
 };
 
 TEST_F(RunFileSafety, SecondWriterOfTheSamePathIsRefusedAndChangesNothing) {

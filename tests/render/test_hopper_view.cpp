@@ -193,7 +193,7 @@ TEST(HopperView, PeriodicImagesWrapAndAreClipped) {
   };
   const Rgba8 disk = colormap("viridis").rgba8(1, 0, 1);
   const Rgba8 image = at({9.85, 10});   // disk 2's part past x = 0, back at the right edge
-  for (int c = 0; c < 3; ++c) EXPECT_NEAR(image[c], disk[c], 2) << "channel " << c;
+  for (int ch = 0; ch < 3; ++ch) EXPECT_NEAR(image[ch], disk[ch], 2) << "channel " << ch;
   const Rgba8 outside = at({-0.25, 10});  // left of the box: white page, not disk
   EXPECT_GT(outside[0] + outside[1] + outside[2], 3 * 245);
   const Rgba8 middle = at({5, 20});  // the 0-1 link goes through the edge, not across the box

@@ -7,6 +7,9 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
 
 #include "render/image.h"
 #include "render/plot/figure.h"
@@ -72,32 +75,45 @@ void check_golden(const Figure& fig, const std::string& name) {
   if (d.mean_abs >= 1.5 || d.frac_differ >= 0.005) write_png(fs::temp_directory_path() / (name + "_actual.png"), img);
 }
 
+// Series k of a figure: markers at `xs`, y = f(x) + noise(i) with error bars yerr(i) (none
+// without), and the fit f as a line in the same colour over `fit_xs`.
+void add_fitted_series(Axes& ax, int k, const std::string& label, const std::vector<double>& xs,
+                       const std::vector<double>& fit_xs, const std::function<double(double)>& f,
+                       const std::function<double(int)>& noise = {}, const std::function<double(int)>& yerr = {}) {
+  Series pts;
+  pts.label = label;
+  pts.style = marker_style(k);
+  for (std::size_t i = 0; i < xs.size(); ++i) {
+    pts.x.push_back(xs[i]);
+    pts.y.push_back(noise ? f(xs[i]) + noise(static_cast<int>(i)) : f(xs[i]));
+    if (yerr) pts.yerr.push_back(yerr(static_cast<int>(i)));
+  }
+  Series fit;
+  fit.kind = SeriesKind::Fit;
+  fit.style = line_style(k);
+  for (double x : fit_xs) {
+    fit.x.push_back(x);
+    fit.y.push_back(f(x));
+  }
+  ax.series.push_back(pts);
+  ax.series.push_back(fit);
+}
+
 Figure line_figure() {
   Figure f;
   f.name = "golden_line";
   auto& ax = f.panels.emplace_back();
   ax.x.label = "y  (d)";
   ax.y.label = "⟨v_y(y)v_y(0)⟩";
+  std::vector<double> xs, fit_xs;
+  for (int i = 0; i <= 12; ++i) xs.push_back(2.0 * i);
+  for (int i = 0; i <= 60; ++i) fit_xs.push_back(0.4 * i);
   for (int k = 0; k < 3; ++k) {
     double lambda = 2.0 + 3.0 * k;
-    Series pts;
-    pts.label = "λ = " + std::to_string(static_cast<int>(lambda));
-    pts.style = marker_style(k);
-    Series fit;
-    fit.kind = SeriesKind::Fit;
-    fit.style = line_style(k);
-    for (int i = 0; i <= 12; ++i) {
-      double s = 2.0 * i;
-      pts.x.push_back(s);
-      pts.y.push_back(std::exp(-std::pow(s / lambda, 0.55)) + (i % 2 ? 0.02 : -0.02) * (i > 0));
-      pts.yerr.push_back(i == 0 ? 0.0 : 0.03);
-    }
-    for (int i = 0; i <= 60; ++i) {
-      fit.x.push_back(0.4 * i);
-      fit.y.push_back(std::exp(-std::pow(0.4 * i / lambda, 0.55)));
-    }
-    ax.series.push_back(pts);
-    ax.series.push_back(fit);
+    add_fitted_series(
+        ax, k, "λ = " + std::to_string(static_cast<int>(lambda)), xs, fit_xs,
+        [&](double s) { return std::exp(-std::pow(s / lambda, 0.55)); },
+        [](int i) { return (i % 2 ? 0.02 : -0.02) * (i > 0); }, [](int i) { return i == 0 ? 0.0 : 0.03; });
   }
   return f;
 }
@@ -109,24 +125,11 @@ Figure log_figure() {
   ax.x = {"A − A_0  (d)", Scale::Log, {}, {}};
   ax.y = {"λ  (d)", Scale::Log, {}, {}};
   const double exponents[] = {-1.3, -1.6};
-  for (int k = 0; k < 2; ++k) {
-    Series pts, fit;
-    pts.label = k == 0 ? "λ (v_y),  exponent −1.3" : "τ (σ_{xy}),  exponent −1.6";
-    pts.style = marker_style(k);
-    fit.kind = SeriesKind::Fit;
-    fit.style = line_style(k);
-    for (double x : {1.8, 2.8, 3.8, 4.8, 5.8}) {
-      pts.x.push_back(x);
-      pts.y.push_back((k ? 3.0 : 9.0) * std::pow(x, exponents[k]));
-    }
-    for (int i = 0; i <= 20; ++i) {
-      double x = 1.8 * std::pow(5.8 / 1.8, i / 20.0);
-      fit.x.push_back(x);
-      fit.y.push_back((k ? 3.0 : 9.0) * std::pow(x, exponents[k]));
-    }
-    ax.series.push_back(pts);
-    ax.series.push_back(fit);
-  }
+  std::vector<double> fit_xs;
+  for (int i = 0; i <= 20; ++i) fit_xs.push_back(1.8 * std::pow(5.8 / 1.8, i / 20.0));
+  for (int k = 0; k < 2; ++k)
+    add_fitted_series(ax, k, k == 0 ? "λ (v_y),  exponent −1.3" : "τ (σ_{xy}),  exponent −1.6", {1.8, 2.8, 3.8, 4.8, 5.8},
+                      fit_xs, [&](double x) { return (k ? 3.0 : 9.0) * std::pow(x, exponents[k]); });
   return f;
 }
 

@@ -300,8 +300,8 @@ INSTANTIATE_TEST_SUITE_P(
         ErrorCase{"wall margin too wide", "version = 1\n[analysis]\nwall_margin = 10\n",
                   "x.toml:3: analysis.wall_margin = 10 must be >= 0 and leave part of box.width = 20 (default) (2 "
                   "margins < width)"}),
-    [](const auto& info) {
-      std::string name = info.param.what;
+    [](const auto& test) {
+      std::string name = test.param.what;
       for (char& c : name)
         if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
       return name;

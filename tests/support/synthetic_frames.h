@@ -1,12 +1,15 @@
 #pragma once
-// Synthetic scenes and frames for run-file tests (no engine needed).
+// Synthetic scenes, frames and run files for run-file tests (no engine needed).
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "core/frame.h"
 #include "core/scene.h"
+#include "io/run_writer.h"
 #include "scene/scene_parser.h"
 
 namespace hopperflow::testdata {
@@ -75,6 +78,27 @@ inline std::vector<int> synthetic_species(const SceneDesc& s) {
   std::vector<int> sp(static_cast<std::size_t>(s.n));
   for (std::size_t i = 0; i < sp.size(); ++i) sp[i] = static_cast<int>(i % 2);
   return sp;
+}
+
+// Writes frames [0, frames) of the synthetic run to `path` through
+// io::RunWriter, then finishes it (complete, 1000 events and 800 collisions
+// per frame, 1.5 s) or closes it incomplete with stop reason "test stop".
+inline void write_synthetic_run(const std::filesystem::path& path, std::int64_t frames, const SceneDesc& s,
+                                bool complete = true, bool force = false) {
+  io::RunWriter w(path, s, synthetic_radius(s), synthetic_species(s), force);
+  for (std::int64_t k = 0; k < frames; ++k) w.append(synthetic_frame(s, k));
+  io::RunStatus st;
+  st.frames = frames;
+  st.sim_time = static_cast<double>(frames) * s.tau;
+  st.events = 1000 * static_cast<std::uint64_t>(frames);
+  st.collisions = 800 * static_cast<std::uint64_t>(frames);
+  st.wall_seconds = 1.5;
+  if (complete) {
+    w.finish(st);
+  } else {
+    st.stop_reason = "test stop";
+    w.close_incomplete(st);
+  }
 }
 
 }  // namespace hopperflow::testdata
