@@ -25,6 +25,13 @@ enum class BaseKind {
   Closed,  // a solid floor at y = 0 (no outlet)
 };
 
+// The velocity a disk that left through the outlet re-enters with.
+enum class ReinsertVelocity {
+  Keep,    // its exit velocity
+  Zero,    // at rest
+  Column,  // the current velocity of a disk drawn at random from those in the box
+};
+
 enum class InitKind {
   Lattice,  // triangular lattice from the bottom up, random species order (dense OK)
   Random,   // random sequential placement without overlap (dilute only)
@@ -58,7 +65,8 @@ struct SceneDesc {
   double opening = 6.0;              // opening: width A of the centred outlet
   double funnel_angle = 0.0;         // funnel_angle: degrees from horizontal of the base walls (0 = flat; core/funnel.h)
   double reflect_probability = 0.5;  // reflect_probability: p of the outlet rule
-  bool reinsert_zero_velocity = false;  // reinsert_velocity = "keep" | "zero"
+  ReinsertVelocity reinsert_velocity = ReinsertVelocity::Keep;  // reinsert_velocity = "keep" | "zero" | "column"
+  double insert_height = 0.0;        // insert_height: re-inserted centres at insert_height - r (0 = box.height)
 
   // [gravity]
   Vec2 gravity{0.0, -1.0};  // gravity = [gx, gy]

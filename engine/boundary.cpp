@@ -5,6 +5,7 @@ namespace hopperflow::engine {
 Boundary::Boundary(const SceneDesc& s)
     : width_(s.width),
       height_(s.height),
+      insert_height_(s.insert_height > 0 ? s.insert_height : s.height),
       px_(s.periodic_x),
       py_(s.periodic_y),
       lid_(s.lid && !s.periodic_y),

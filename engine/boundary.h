@@ -170,9 +170,10 @@ class Boundary {
     collide_wall(v, {0, 1}, wall_law_);
   }
   // Where a disk of radius r that left through the outlet tries to re-enter:
-  // just under the top, at a random x across the box.
+  // just under the insertion line (hopper.insert_height, default the top), at
+  // a random x across the box.
   Vec2 reinsertion_point(Rng& rng, double r) const {
-    const double y = height_ - r;
+    const double y = insert_height_ - r;
     const double x = px_ ? rng.uniform(0.0, width_) : rng.uniform(r, width_ - r);
     return {x, y};
   }
@@ -185,6 +186,7 @@ class Boundary {
   // The walls' positions: x = 0 and width_ (side walls), y = 0 (base) and
   // height_ (lid); read by every wall prediction.
   double width_ = 0, height_ = 0;
+  double insert_height_ = 0;  // the line under which re-inserted disks enter
   bool px_ = false, py_ = false, lid_ = false, hopper_ = false;
   double open_lo_ = 0, open_hi_ = 0;  // centre x range of the outlet
   Vec2 corner_[2];

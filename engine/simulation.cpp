@@ -238,6 +238,7 @@ class SimulationImpl {
   void do_corner(std::uint32_t i, std::uint8_t corner);
   void do_outlet(std::uint32_t i);
   void try_reinsert(std::uint32_t i);
+  Vec2 reinsertion_velocity(std::uint32_t i);
 
   // --- frames
   Diagnostics counters() const;  // the cumulative counters, energies zero
@@ -714,6 +715,22 @@ void SimulationImpl::do_outlet(std::uint32_t i) {
   try_reinsert(i);
 }
 
+Vec2 SimulationImpl::reinsertion_velocity(std::uint32_t i) {
+  const Disk& d = disks_[i];
+  switch (scene_.reinsert_velocity) {
+    case ReinsertVelocity::Keep: break;
+    case ReinsertVelocity::Zero: return {0, 0};
+    case ReinsertVelocity::Column:
+      // A sample of the velocity distribution of the disks now in the box.
+      for (int attempt = 0; attempt < kReinsertAttempts; ++attempt) {
+        const auto j = static_cast<std::uint32_t>(rng_.uniform() * static_cast<double>(disks_.size()));
+        if (j < disks_.size() && j != i && !waiting(j)) return vel(disks_[j]);
+      }
+      return {0, 0};  // (almost) every disk is waiting: nothing to sample
+  }
+  return {d.vx, d.vy};
+}
+
 void SimulationImpl::try_reinsert(std::uint32_t i) {
   Disk& d = disks_[i];
   for (int attempt = 0; attempt < kReinsertAttempts; ++attempt) {
@@ -726,7 +743,7 @@ void SimulationImpl::try_reinsert(std::uint32_t i) {
       if (norm2(dr) <= sig * sig * (1.0 + 1e-9)) free = false;
     });
     if (!free) continue;
-    const Vec2 v = scene_.reinsert_zero_velocity ? Vec2{0, 0} : Vec2{d.vx, d.vy};
+    const Vec2 v = reinsertion_velocity(i);
     set_motion(d, at, v);
     rebuild(i);
     ++d.counter;

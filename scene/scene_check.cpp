@@ -168,6 +168,16 @@ class Checker {
       fail("box.periodic_y", "= true needs hopper.base = \"closed\" (a periodic y has no base or outlet)");
     require(s.reflect_probability >= 0 && s.reflect_probability <= 1, "hopper.reflect_probability",
             fmt::format("= {} must be in [0, 1]", s.reflect_probability));
+    if (s.insert_height != 0) {
+      require(s.insert_height > 0 && s.insert_height <= s.height, "hopper.insert_height",
+              fmt::format("= {} must be in (0, {}] (0 = just under the top)", s.insert_height,
+                          show("box.height", s.height)));
+      // A re-inserted disk must fit between the base (or the funnel walls) and its line.
+      const double floor_y = has_funnel(s) ? funnel_height(s) : 0.0;
+      require(s.insert_height >= floor_y + 2 * z.dmax, "hopper.insert_height",
+              fmt::format("= {} leaves no room for a disk of diameter {} above the {} at y = {:.4g}",
+                          s.insert_height, z.dmax, has_funnel(s) ? "funnel walls" : "base", floor_y));
+    }
   }
 
   void collisions() const {

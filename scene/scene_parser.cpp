@@ -42,6 +42,7 @@ constexpr KeySpec kKeys[] = {
     {"hopper.opening", Kind::Float},
     {"hopper.funnel_angle", Kind::Float},
     {"hopper.reflect_probability", Kind::Float},
+    {"hopper.insert_height", Kind::Float},
     {"hopper.reinsert_velocity", Kind::String},
     {"collisions.restitution", Kind::Float},
     {"collisions.u_cut", Kind::Float},
@@ -162,7 +163,10 @@ class SceneReader {
     get_float("hopper.funnel_angle", s.funnel_angle);
     get_float("hopper.reflect_probability", s.reflect_probability);
     get_string("hopper.reinsert_velocity", reinsert);
-    s.reinsert_zero_velocity = choose<bool>("hopper.reinsert_velocity", reinsert, {{"keep", false}, {"zero", true}});
+    s.reinsert_velocity = choose<ReinsertVelocity>(
+        "hopper.reinsert_velocity", reinsert,
+        {{"keep", ReinsertVelocity::Keep}, {"zero", ReinsertVelocity::Zero}, {"column", ReinsertVelocity::Column}});
+    get_float("hopper.insert_height", s.insert_height);
 
     std::vector<double> g;
     if (get_floats("gravity", g)) {

@@ -27,6 +27,15 @@ std::string quoted(const std::string& s) {
   return out + "\"";
 }
 
+std::string reinsert_velocity_name(ReinsertVelocity v) {
+  switch (v) {
+    case ReinsertVelocity::Zero: return "zero";
+    case ReinsertVelocity::Column: return "column";
+    case ReinsertVelocity::Keep: break;
+  }
+  return "keep";
+}
+
 }  // namespace
 
 std::string to_toml_value(const SceneValue& v) {
@@ -65,7 +74,8 @@ std::vector<KeyValue> scene_values(const SceneDesc& s) {
       {"hopper.opening", s.opening},
       {"hopper.funnel_angle", s.funnel_angle},
       {"hopper.reflect_probability", s.reflect_probability},
-      {"hopper.reinsert_velocity", std::string(s.reinsert_zero_velocity ? "zero" : "keep")},
+      {"hopper.reinsert_velocity", reinsert_velocity_name(s.reinsert_velocity)},
+      {"hopper.insert_height", s.insert_height},
       {"collisions.restitution", s.restitution},
       {"collisions.u_cut", s.u_cut},
       {"collisions.wall_tangential", s.wall_tangential},

@@ -551,7 +551,7 @@ TEST(Simulation, BlockedReinsertionIsRetriedNeverLost) {
   s.height = 12;
   s.opening = 5;
   s.reflect_probability = 0.0;
-  s.reinsert_zero_velocity = true;
+  s.reinsert_velocity = ReinsertVelocity::Zero;
   s.pairs_every = 0;
   Simulation sim(s);
   std::uint64_t most_pending = 0, pending_at_start = 0;
@@ -570,6 +570,61 @@ TEST(Simulation, BlockedReinsertionIsRetriedNeverLost) {
   EXPECT_GT(most_pending, 0u);
   EXPECT_EQ(d.reflections, 0u);
   EXPECT_LT(sim.max_overlap(), 1e-9);
+}
+
+TEST(Simulation, ReinsertedDisksEnterUnderTheInsertionLine) {
+  // Disks start low and re-enter at rest under y = 10 of a 30-high box: none
+  // may ever be seen near the top (at the default line they would enter at 29.5).
+  SceneDesc s = small_disks(30, 20.0, 0.05);
+  s.width = 8;
+  s.height = 30;
+  s.fill_height = 6;
+  s.opening = 4;
+  s.reflect_probability = 0.0;
+  s.reinsert_velocity = ReinsertVelocity::Zero;
+  s.insert_height = 10;
+  s.pairs_every = 0;
+  Simulation sim(s);
+  double highest = 0;
+  sim.run([&](const Frame& f) {
+    for (const Vec2& p : f.position) highest = std::max(highest, p.y);
+  });
+  EXPECT_GT(sim.diagnostics().reinsertions, 20u);
+  EXPECT_LT(highest, 10.0);
+  EXPECT_GT(highest, 8.0);  // they do come in at the line
+  EXPECT_LT(sim.max_overlap(), 1e-9);
+}
+
+TEST(Simulation, ColumnReinsertionSamplesTheVelocitiesInTheBox) {
+  // Re-entering with the velocity of a disk in the box is neither the exit
+  // velocity nor rest: the three rules give three different flows, each
+  // deterministic and without overlaps.
+  auto run = [](ReinsertVelocity rule) {
+    SceneDesc s = small_disks(90, 10.0, 0.05);
+    s.temperature = 0.01;
+    s.width = 10;
+    s.height = 20;
+    s.opening = 5;
+    s.reflect_probability = 0.0;
+    s.reinsert_velocity = rule;
+    s.pairs_every = 0;
+    Simulation sim(s);
+    double top_vy = 0;  // mean v_y of the disks in the top quarter, over all frames
+    int n = 0;
+    sim.run([&](const Frame& f) {
+      for (std::size_t i = 0; i < f.position.size(); ++i)
+        if (f.position[i].y > 15) top_vy += f.velocity[i].y, ++n;
+    });
+    EXPECT_LT(sim.max_overlap(), 1e-9);
+    EXPECT_GT(sim.diagnostics().reinsertions, 20u);
+    return top_vy / std::max(n, 1);
+  };
+  const double keep = run(ReinsertVelocity::Keep), zero = run(ReinsertVelocity::Zero),
+               column = run(ReinsertVelocity::Column);
+  EXPECT_EQ(column, run(ReinsertVelocity::Column));
+  // Exit speeds exceed the typical speed in the box, which exceeds rest.
+  EXPECT_LT(keep, column);
+  EXPECT_LT(column, zero);
 }
 
 // Regression (found in a full paper run at t = 259.35): a touching pair that

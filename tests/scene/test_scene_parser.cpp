@@ -99,7 +99,7 @@ wall_margin = 0
   EXPECT_DOUBLE_EQ(s.species[0].fraction, 1.0);
   EXPECT_TRUE(s.periodic_x && s.periodic_y);
   EXPECT_EQ(s.base, BaseKind::Closed);
-  EXPECT_TRUE(s.reinsert_zero_velocity);
+  EXPECT_EQ(s.reinsert_velocity, ReinsertVelocity::Zero);
   EXPECT_DOUBLE_EQ(s.wall_normal, 1.0);  // follows restitution when not given
   EXPECT_EQ(s.init, InitKind::Random);
   EXPECT_EQ(s.seed, 42u);
