@@ -11,11 +11,15 @@
 #   A<A>_s<S>/column-geometric/    the column with the geometric-mean spatial normalisation
 # All with the paper's discard of 500 and the paper's Eq. (space) unless named.
 #
-#   scripts/paper-range-tables.sh RUN_DIR [hopper binary]
+#   scripts/paper-range-tables.sh [--all] RUN_DIR [hopper binary]
 # RUN_DIR holds the run files, paper.toml and COMMIT (the run binary's commit).
+# Runs whose tables are already committed are skipped unless --all is given
+# (after a change of the analysis, re-analyse everything).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-runs=${1:?usage: scripts/paper-range-tables.sh RUN_DIR [hopper binary]}
+all=false
+[ "${1:-}" = --all ] && { all=true; shift; }
+runs=${1:?usage: scripts/paper-range-tables.sh [--all] RUN_DIR [hopper binary]}
 H=${2:-build/app/hopper}
 out=docs/results/paper-range
 commit=$(git rev-parse HEAD)
@@ -26,6 +30,7 @@ for f in "$runs"/A*_s*.h5; do
   name=$(basename "$f" .h5)
   A=${name#A}; A=${A%_s*}; S=${name##*_s}
   d="$out/$name"
+  if ! $all && [ -e "$d/ANALYSIS_COMMIT" ]; then echo "$d: kept (--all re-analyses)"; continue; fi
   new="$d.new"
   rm -rf "$new"
   mkdir -p "$new"
