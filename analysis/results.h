@@ -282,6 +282,7 @@ struct AnalysisOptions {
   std::optional<double> region_y0, region_y1;  // analysis region in y [d]
   std::optional<double> wall_margin;           // width excluded at each side wall [d]
   std::optional<double> discard;               // transient dropped before analysis [time]
+  std::optional<double> until;                 // analysed span ends here [time] (default: the run's end)
   double max_lag = 10.0;                       // largest autocorrelation lag [time]
   bool max_lag_auto = true;              // lower max_lag to half a block when the run is short (false: fail instead)
   double beta = 0.55;                    // fixed stretched-exponential exponent

@@ -62,13 +62,13 @@ StreamedFields stream_fields(const io::RunReader& run, const Region& region, std
   return out;
 }
 
-ChainStats chain_stats(const io::RunReader& run, std::int64_t f0, const AnalysisOptions& opt) {
+ChainStats chain_stats(const io::RunReader& run, std::int64_t f0, std::int64_t f_end, const AnalysisOptions& opt) {
   const auto& traj = run.trajectory_frames();
   const auto stress = run.read_system_stress();
   const auto& times = run.frame_times();
   ChainAccumulator acc(static_cast<std::size_t>(run.particle_count()), opt.top_fraction);
   std::int64_t windows = 0;
-  for (std::int64_t f = f0; f < run.frame_count() && windows < opt.chain_windows; ++f) {
+  for (std::int64_t f = f0; f < f_end && windows < opt.chain_windows; ++f) {
     if (!run.has_pairs(f)) continue;
     ++windows;
     const auto w = find_chains(run.read_collisions(f), run.read_pairs(f), opt.top_fraction, run.radius());
@@ -110,16 +110,32 @@ RunAnalysis analyze_run(const io::RunReader& run, const AnalysisOptions& opt) {
   out.seed = scene.seed;
   out.tau = run.tau();
 
-  const std::int64_t nframes = run.frame_count();
-  const auto& times = run.frame_times();
+  std::int64_t nframes = run.frame_count();
+  std::vector<double> times = run.frame_times();
   if (nframes <= 0 || times.empty()) throw Error(fmt::format("{}: the run holds no complete frames", file));
   const double discard = opt.discard.value_or(scene.discard);
   out.discard = discard;
-  const double t_end = times.back() + out.tau;
-  const auto exits = run.read_series("exits");
+  auto exits = run.read_series("exits");
   std::vector<double> at_outlet = run.read_series("reflections");
+  io::RunStatus status = run.status();
+  if (opt.until) {
+    // Only the frames whose windows end by `until`: the run as if it had ended there.
+    const auto last = std::upper_bound(times.begin(), times.end(), *opt.until - out.tau * (1 - 1e-6));
+    const auto keep = static_cast<std::int64_t>(last - times.begin());
+    if (keep <= 0)
+      throw Error(fmt::format("{}: --until {:g} ends before the first frame's window (t = {:g} + {:g})", file,
+                              *opt.until, times.front(), out.tau));
+    if (keep < nframes) {
+      nframes = keep;
+      times.resize(static_cast<std::size_t>(keep));
+      status.stop_reason.clear();  // the run went on past `until`: not stopped there
+    }
+  }
+  exits.resize(std::min(exits.size(), times.size()));
+  at_outlet.resize(std::min(at_outlet.size(), times.size()));
+  const double t_end = times.back() + out.tau;
   for (std::size_t k = 0; k < at_outlet.size() && k < exits.size(); ++k) at_outlet[k] += exits[k];
-  out.clogged_at = clog_time(scene, run.status(), at_outlet, times, out.tau, opt.clog_time);
+  out.clogged_at = clog_time(scene, status, at_outlet, times, out.tau, opt.clog_time);
   out.t_end = t_end;
   // A run that clogged, and was stopped for it, before enough frames were
   // left to analyse: no numbers, but not an error (a sweep leaves it out).
@@ -222,7 +238,7 @@ RunAnalysis analyze_run(const io::RunReader& run, const AnalysisOptions& opt) {
   out.spatial = std::move(along_y);
   out.spatial.insert(out.spatial.end(), along_x.begin(), along_x.end());
 
-  out.chains = chain_stats(run, f0, opt);
+  out.chains = chain_stats(run, f0, nframes, opt);
   return out;
 }
 

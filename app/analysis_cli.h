@@ -20,7 +20,7 @@ namespace hopperflow::app {
 
 struct AnalysisCli {
   std::vector<double> region_y, region_from_top, fit_window;
-  std::optional<double> wall_margin, discard;
+  std::optional<double> wall_margin, discard, until;
   analysis::AnalysisOptions options;
 
   void add_to(CLI::App* cmd) {
@@ -35,6 +35,9 @@ struct AnalysisCli {
         ->excludes("--region-y");
     cmd->add_option("--wall-margin", wall_margin, "Width excluded at each side wall [d] (default: the run's)");
     cmd->add_option("--discard", discard, "Transient dropped before analysis [time] (default: the run's)");
+    cmd->add_option("--until", until,
+                    "End of the analysed span [time] (default: the run's end): e.g. the first 350 time units "
+                    "of a longer run, to compare with shorter runs");
     auto& o = options;
     cmd->add_option("--max-lag", o.max_lag,
                     "Largest autocorrelation lag [time] (default 10, lowered to half a block for short runs)")
@@ -74,6 +77,7 @@ struct AnalysisCli {
     if (fit_window.size() == 2) o.window_v_min = fit_window[0], o.window_count = static_cast<int>(std::lround(fit_window[1]));
     o.wall_margin = wall_margin;
     o.discard = discard;
+    o.until = until;
     return o;
   }
 };

@@ -118,6 +118,31 @@ TEST_F(RunAnalysisTest, ClogFoundFromTheExitCount) {
   fs::remove(dir_ / "bounce.h5");
 }
 
+TEST_F(RunAnalysisTest, UntilAnalysesTheRunAsIfItHadEndedThere) {
+  // The synthetic fields are drawn frame after frame from one seed, so a
+  // 600-frame run is the first 600 frames of the 1000-frame one: --until at
+  // its end must give exactly its numbers.
+  testdata::SyntheticRun shorter = spec_;
+  shorter.frames = 600;
+  testdata::write_synthetic_run(dir_ / "short.h5", shorter);
+  AnalysisOptions o;
+  o.until = 600 * spec_.tau;
+  const RunAnalysis cut = analyze_run(io::RunReader(dir_ / "a.h5"), o);
+  const RunAnalysis ref = analyze_run(io::RunReader(dir_ / "short.h5"), {});
+  fs::remove(dir_ / "short.h5");
+  EXPECT_EQ(cut.frames, ref.frames);
+  EXPECT_NEAR(cut.t_end, 600 * spec_.tau, 1e-9);
+  EXPECT_EQ(cut.t_end, ref.t_end);
+  EXPECT_EQ(cut.v_flow.value, ref.v_flow.value);
+  EXPECT_EQ(cut.v_flow.error, ref.v_flow.error);
+  EXPECT_EQ(cut.flux.value, ref.flux.value);
+  const RunAnalysis full = analyze_run(io::RunReader(dir_ / "a.h5"), {});
+  EXPECT_NE(cut.v_flow.value, full.v_flow.value);
+  o.until = 0.5 * spec_.tau;  // before the first window ends
+  const std::string msg = error_of([&] { analyze_run(io::RunReader(dir_ / "a.h5"), o); });
+  EXPECT_NE(msg.find("--until"), std::string::npos) << msg;
+}
+
 TEST_F(RunAnalysisTest, ShortRunsAndBadRegionsNameFileAndRemedy) {
   io::RunReader run(dir_ / "a.h5");
   const std::string file = (dir_ / "a.h5").string();
