@@ -1,6 +1,8 @@
 // Scene parsing: defaults, overrides, canonical text, and one test per error kind.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 
@@ -187,7 +189,7 @@ TEST(SceneParser, CanonicalTextRoundTrips) {
 }
 
 TEST(SceneParser, ReadsFilesAndNamesMissingOnes) {
-  auto p = std::filesystem::temp_directory_path() / "hopper-scene-test.toml";
+  auto p = std::filesystem::temp_directory_path() / ("hopper-scene-test-" + std::to_string(::getpid()) + ".toml");
   { std::ofstream(p) << "version = 1\n[box]\nwidth = -3\n"; }
   try {
     scene::parse_scene_file(p);
