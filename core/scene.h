@@ -90,6 +90,9 @@ struct SceneDesc {
   double max_wall_seconds = 0.0;  // max_wall_seconds: 0 = no limit (watchdog)
   double stop_when_clogged = 0.0;  // stop_when_clogged: end the run after this long without an exit; 0 = never
   double neighbour_box = 0.25;  // neighbour_box: neighbour-box half-width in smallest diameters (speed only)
+  // checkpoint_every: simulated time between checkpoints, rounded to whole frames; 0 = none;
+  // < 0 (key absent) = kAutoCheckpointWork / n (core/checkpoint.h, checkpoint_frames).
+  double checkpoint_every = -1.0;
 
   // [output]
   std::int64_t trajectory_every = 4;  // trajectory_every: store positions/velocities every k frames

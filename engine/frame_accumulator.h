@@ -79,6 +79,7 @@ class FrameAccumulator {
   // sorted; `counters` gives the cumulative diagnostics at the window end.
   const Frame& finish(double now, const SceneDesc& s, const Diagnostics& counters);
   void next() { ++index_; }  // the next start() opens the following window
+  void set_index(std::int64_t index) { index_ = index; }  // a run continued from a checkpoint
 
   std::int64_t index() const { return index_; }
   double window_start() const { return window_start_; }

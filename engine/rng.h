@@ -11,6 +11,8 @@
 #include <cmath>
 #include <cstdint>
 #include <random>
+#include <sstream>
+#include <string>
 
 namespace hopperflow::engine {
 
@@ -36,6 +38,21 @@ class Rng {
     const double u1 = 1.0 - uniform();  // (0, 1]
     const double u2 = uniform();
     return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+  }
+
+  // The generator's whole state in the standard's text form (checkpoints),
+  // and back; set_state returns false on text that is not such a state.
+  std::string state() const {
+    std::ostringstream out;
+    out << gen_;
+    return out.str();
+  }
+  bool set_state(const std::string& text) {
+    std::istringstream in(text);
+    std::mt19937_64 g;
+    if (!(in >> g)) return false;
+    gen_ = g;
+    return true;
   }
 
  private:

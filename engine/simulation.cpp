@@ -144,6 +144,11 @@ class SimulationImpl {
   std::size_t bytes() const;
   WorkCounters work() const { return {collisions_, events_done_, stale_, box_exits_, predictions_}; }
   void set_state(const std::vector<Vec2>& position, const std::vector<Vec2>& velocity);
+  // Checkpoints (core/checkpoint.h): the state at a frame tick (s_ = 0), and
+  // a run continued from one.
+  EngineState capture() const;
+  void restore(const EngineState& st);
+  Simulation::CheckpointSink checkpoint_sink_;
 
   SceneDesc scene_;
   std::vector<double> radius_;
@@ -234,6 +239,9 @@ class SimulationImpl {
   // (NeighbourLists::entry) in fresh_[0, n); returns n.
   std::uint32_t collect_box_neighbours(std::uint32_t i);
   void relink_all();  // every box placed afresh, every list built from scratch
+  // At a checkpoint: cell grid, boxes, lists and event queue made afresh from
+  // the disks' state alone, as a run continued from the checkpoint makes them.
+  void restart_calendar();
   void do_wall(std::uint32_t i, std::uint8_t wall);
   void do_corner(std::uint32_t i, std::uint8_t corner);
   void do_outlet(std::uint32_t i);
@@ -250,6 +258,8 @@ class SimulationImpl {
   double h_ = 0, reach_margin_ = 0;  // neighbour-box half-width; slack on every reach test
   ContactLaw disk_law_;
   std::int64_t total_frames_;
+  std::int64_t checkpoint_frames_ = 0;  // frames between checkpoints (0: none)
+  double cell_min_ = 0;  // the cell grid's smallest cell side
 
   std::vector<Disk, AlignedAllocator<Disk>> disks_;
   EventQueue queue_;
@@ -289,6 +299,7 @@ SimulationImpl::SimulationImpl(const SceneDesc& scene)
   if (!gravity && s.periodic_x && s.periodic_y) shape_ = Shape::PeriodicGas;
   else if (!s.periodic_x && !s.periodic_y) shape_ = Shape::Container;
   total_frames_ = static_cast<std::int64_t>(std::floor(s.duration / s.tau + 1e-9));
+  checkpoint_frames_ = checkpoint_frames(s);
 
   double dmax = 0, dmin = 1e300;
   for (const auto& sp : s.species) {
@@ -311,7 +322,8 @@ SimulationImpl::SimulationImpl(const SceneDesc& scene)
   h_ = s.neighbour_box * dmin;
   reach_margin_ = 1e-9 * dmax;
   const double width = s.width, height = s.height;
-  grid_ = CellGrid(width, height, dmax + 2.0 * h_ + 2.0 * reach_margin_, s.periodic_x, s.periodic_y, n);
+  cell_min_ = dmax + 2.0 * h_ + 2.0 * reach_margin_;
+  grid_ = CellGrid(width, height, cell_min_, s.periodic_x, s.periodic_y, n);
   shift_x_[0] = -width, shift_x_[1] = 0.0, shift_x_[2] = width;
   shift_y_[0] = -height, shift_y_[1] = 0.0, shift_y_[2] = height;
   for (int sx = -1; sx <= 1; ++sx)
@@ -569,6 +581,109 @@ void SimulationImpl::relink_all() {
   }
 }
 
+void SimulationImpl::restart_calendar() {
+  const auto n = static_cast<std::uint32_t>(disks_.size());
+  std::vector<std::uint8_t> parked(n);
+  for (std::uint32_t i = 0; i < n; ++i) parked[i] = waiting(i);
+  // Cells keep their members in the order of arrival and lists in the order
+  // of their edits: both are made anew, in disk order.
+  grid_ = CellGrid(scene_.width, scene_.height, cell_min_, scene_.periodic_x, scene_.periodic_y, n);
+  lists_ = NeighbourLists(n);
+  for (std::uint32_t i = 0; i < n; ++i) boxes_[i].cell = -1;
+  for (std::uint32_t i = 0; i < n; ++i)
+    if (!parked[i]) place_box(i);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    if (parked[i]) continue;
+    const std::uint32_t found = collect_box_neighbours(i);
+    for (std::uint32_t k = 0; k < found; ++k) {
+      const std::uint32_t j = NeighbourLists::id(fresh_[k]);
+      if (j > i) lists_.add_pair(i, j, NeighbourLists::image(fresh_[k]));
+    }
+  }
+  // A prediction reads its partners' event times: all unknown at first, as
+  // when the run was built. A waiting disk keeps its re-insertion time.
+  queue_ = EventQueue(n + 1, horizon_target(n));
+  for (std::uint32_t i = 0; i < n; ++i)
+    if (!parked[i]) disks_[i].time = kNever;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    if (parked[i]) schedule(i, disks_[i].time);
+    else predict(i);
+  }
+}
+
+EngineState SimulationImpl::capture() const {
+  EngineState st;
+  st.time = now_;
+  st.frame = frames_.index();
+  st.natural_rate = natural_rate_;
+  st.rng = rng_.state();
+  st.events = events_done_;
+  st.collisions = collisions_;
+  st.wall_collisions = wall_collisions_;
+  st.exits = exits_;
+  st.reflections = reflections_;
+  st.reinsertions = reinsertions_;
+  st.stale = stale_;
+  st.box_exits = box_exits_;
+  st.predictions = predictions_;
+  st.species = species_;
+  const std::size_t n = disks_.size();
+  st.position.resize(n);
+  st.velocity.resize(n);
+  st.counter.resize(n);
+  st.reinsert_at.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Disk& d = disks_[i];  // s_ = 0: the stored values are position and velocity now
+    st.position[i] = {d.x, d.y};
+    st.velocity[i] = {d.vx, d.vy};
+    st.counter[i] = d.counter;
+    st.reinsert_at[i] = waiting(i) ? d.time : -1.0;
+  }
+  return st;
+}
+
+void SimulationImpl::restore(const EngineState& st) {
+  const std::size_t n = disks_.size();
+  if (st.position.size() != n || st.velocity.size() != n || st.counter.size() != n || st.reinsert_at.size() != n ||
+      st.species.size() != n)
+    throw Error(fmt::format("checkpoint holds {} disks, the scene has {}", st.position.size(), n));
+  if (st.species != species_) throw Error("checkpoint: the disks' species differ from the scene's (another seed or scene)");
+  if (!(st.frame > 0 && st.frame < total_frames_) || st.time != static_cast<double>(st.frame) * scene_.tau)
+    throw Error(fmt::format("checkpoint at frame {}, t = {} does not fall on a frame of this scene ({} frames of {})",
+                            st.frame, st.time, total_frames_, scene_.tau));
+  if (!rng_.set_state(st.rng)) throw Error("checkpoint: the random generator's state is unreadable");
+  for (std::size_t i = 0; i < n; ++i) {
+    Disk& d = disks_[i];
+    d.x = st.position[i].x;
+    d.y = st.position[i].y;
+    d.vx = st.velocity[i].x;
+    d.vy = st.velocity[i].y;
+    d.counter = st.counter[i];
+    if (st.reinsert_at[i] >= 0) {  // waiting (restart_calendar files the others afresh)
+      boxes_[i].cell = -1;
+      d.time = st.reinsert_at[i];
+      d.event = Event{0, 0, Kind::Reinsert, 0};
+    }
+  }
+  now_ = st.time;
+  t_ref_ = now_;
+  s_ = 0.0;
+  events_done_ = st.events;
+  collisions_ = st.collisions;
+  wall_collisions_ = st.wall_collisions;
+  exits_ = st.exits;
+  reflections_ = st.reflections;
+  reinsertions_ = st.reinsertions;
+  stale_ = st.stale;
+  box_exits_ = st.box_exits;
+  predictions_ = st.predictions;
+  natural_rate_ = st.natural_rate;
+  frames_.set_index(st.frame);
+  restart_calendar();
+  start_window();
+  schedule_tick();
+}
+
 void SimulationImpl::rebuild(std::uint32_t i) {
   place_box(i);
   // A disk moved by a period gets new image codes for all its partners;
@@ -815,6 +930,16 @@ RunStats SimulationImpl::run_loop(double t_end, const Simulation::FrameSink& sin
       ++frames;
       if (sink) sink(frame);
       frames_.next();
+      if (checkpoint_frames_ > 0 && frames_.index() % checkpoint_frames_ == 0 && frames_.index() < total_frames_) {
+        rebase();
+        if (checkpoint_sink_) checkpoint_sink_(capture());
+        restart_calendar();
+        // What a continued run starts with: a fresh cost measurement and check count.
+        watchdog.restart_cost({now_, events_done_, collisions_});
+        since_check = 0;
+        storm_left = 0;
+        storm.clear();
+      }
       start_window();
       schedule_tick();
       // A frame costs O(N) anyway: stop flag and clock are read at every one,
@@ -991,6 +1116,8 @@ std::size_t SimulationImpl::bytes() const {
 // --- Simulation (pimpl)
 
 Simulation::Simulation(const SceneDesc& scene) : impl_(std::make_unique<SimulationImpl>(scene)) {}
+Simulation::Simulation(const SceneDesc& scene, const EngineState& state) : Simulation(scene) { impl_->restore(state); }
+void Simulation::set_checkpoint_sink(CheckpointSink sink) { impl_->checkpoint_sink_ = std::move(sink); }
 Simulation::~Simulation() = default;
 Simulation::Simulation(Simulation&&) noexcept = default;
 Simulation& Simulation::operator=(Simulation&&) noexcept = default;

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "core/checkpoint.h"
 #include "core/frame.h"
 #include "core/scene.h"
 
@@ -53,12 +54,20 @@ class Simulation {
  public:
   // Throws hopperflow::Error if the scene cannot be built (e.g. disks do not fit).
   explicit Simulation(const SceneDesc& scene);
+  // Continues a run of `scene` from a checkpoint's state (the same scene, or
+  // one differing only in keys that do not touch the trajectory); throws
+  // Error if the state does not fit the scene. Emits frames from state.frame on.
+  Simulation(const SceneDesc& scene, const EngineState& state);
   ~Simulation();
   Simulation(Simulation&&) noexcept;
   Simulation& operator=(Simulation&&) noexcept;
 
   using FrameSink = std::function<void(const Frame&)>;
   using ProgressSink = std::function<void(const Progress&)>;
+  // Called at every checkpoint (checkpoint_frames(scene) frames apart), after
+  // the frame sink has had the frame before it.
+  using CheckpointSink = std::function<void(const EngineState&)>;
+  void set_checkpoint_sink(CheckpointSink sink);
 
   // Runs from the current time to scene.duration, emitting a Frame at the end
   // of every window. Checks `stop` (if given) between events and returns early

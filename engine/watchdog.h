@@ -63,6 +63,14 @@ class Watchdog {
   // Ends the storm sampled after Record: the reason names it with `what`.
   void storm_recorded(Reading r, const std::string& what);
   bool recording() const { return recording_; }
+  // At a checkpoint: the cost rule starts over from `r`, as in a run
+  // continued from that checkpoint (stop flag and clocks go on).
+  void restart_cost(Reading r) {
+    mark_ = r;
+    strikes_ = 0;
+    recording_ = false;
+    storm_kind_.clear();
+  }
 
   const std::string& reason() const { return reason_; }
   double elapsed() const { return std::chrono::duration<double>(clock::now() - t0_).count(); }

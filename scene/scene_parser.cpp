@@ -57,6 +57,7 @@ constexpr KeySpec kKeys[] = {
     {"run.max_wall_seconds", Kind::Float},
     {"run.stop_when_clogged", Kind::Float},
     {"run.neighbour_box", Kind::Float},
+    {"run.checkpoint_every", Kind::Float},
     {"output.trajectory_every", Kind::Int},
     {"output.pairs_every", Kind::Int},
     {"fields.box", Kind::Float},
@@ -194,6 +195,9 @@ class SceneReader {
     get_float("run.max_wall_seconds", s.max_wall_seconds);
     get_float("run.stop_when_clogged", s.stop_when_clogged);
     get_float("run.neighbour_box", s.neighbour_box);
+    if (get_float("run.checkpoint_every", s.checkpoint_every) &&
+        !(std::isfinite(s.checkpoint_every) && s.checkpoint_every >= 0))
+      fail("run.checkpoint_every", fmt::format("= {} must be >= 0 (0 = no checkpoints)", s.checkpoint_every));
 
     get_int("output.trajectory_every", s.trajectory_every);
     get_int("output.pairs_every", s.pairs_every);

@@ -6,6 +6,8 @@
 
 #include <map>
 
+#include "core/checkpoint.h"
+
 namespace hopperflow::scene {
 namespace {
 
@@ -89,6 +91,7 @@ std::vector<KeyValue> scene_values(const SceneDesc& s) {
       {"run.max_wall_seconds", s.max_wall_seconds},
       {"run.stop_when_clogged", s.stop_when_clogged},
       {"run.neighbour_box", s.neighbour_box},
+      {"run.checkpoint_every", static_cast<double>(checkpoint_frames(s)) * s.tau},  // resolved (0 = none)
       {"output.trajectory_every", I{s.trajectory_every}},
       {"output.pairs_every", I{s.pairs_every}},
       {"fields.box", s.field_box},
