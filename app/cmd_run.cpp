@@ -1,23 +1,34 @@
 // `hopper run SCENE -o OUT.h5 [--set key=value ...] [--quiet]`: simulate a
 // scene and write its run file. SIGINT/SIGTERM stop at the last complete
-// window and leave OUT.h5.part, readable and marked incomplete (exit 130).
+// window and leave OUT.h5.part, readable and marked incomplete (exit 130);
+// every run.checkpoint_every the state goes to OUT.h5.part.ckpt, and
+// `hopper run --resume OUT.h5.part` continues from the last one (also after
+// SIGKILL) to the very file an uninterrupted run writes. `--continue` makes a
+// command safe to repeat: it resumes its .part, or does nothing for a run
+// already complete.
 #include <fmt/core.h>
 
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 
 #include "app/commands.h"
 #include "app/stop_signals.h"
+#include "core/build_info.h"
 #include "core/error.h"
+#include "io/checkpoint_file.h"
+#include "io/run_reader.h"
 #include "engine/simulation.h"
 #include "io/run_writer.h"
 #include "scene/scene_check.h"
 #include "scene/scene_parser.h"
+#include "scene/scene_values.h"
 
 namespace hopperflow::app {
 namespace {
@@ -92,6 +103,12 @@ class JamWatch {
   }
   bool clogged() const { return clogged_; }
   const std::string& reason() const { return reason_; }
+  io::WatchState state() const { return {since_, at_outlet_, warned_}; }
+  void restore(const io::WatchState& w) {
+    since_ = w.quiet_since;
+    at_outlet_ = w.at_outlet;
+    warned_ = w.warned;
+  }
 
  private:
   static constexpr double kWarnTime = 10.0;  // time units without an exit
@@ -116,48 +133,103 @@ struct RunOptions {
   std::string scene_path, output;
   std::vector<std::string> sets;
   std::string author;  // "Name <email>"; empty: HOPPERFLOW_AUTHOR or unknown
-  bool quiet = false, json = false, force = false, ignore_memory = false;
+  std::string resume;  // OUT.h5.part to continue
+  bool quiet = false, json = false, force = false, ignore_memory = false, keep_on = false;
 };
 
-void run_command(const RunOptions& opt) {
-  const io::Author author = opt.author.empty() ? io::Author::from_environment() : io::Author::parse(opt.author);
-  SceneDesc scene = scene::parse_scene_file(opt.scene_path, opt.sets);
-  // Allowed (an elastic gas needs it), but with dissipation it removes the
-  // model's guard against inelastic collapse: say so before a run that may crawl.
-  if (scene.u_cut == 0 && (scene.restitution < 1 || scene.wall_normal < 1))
-    fmt::print(stderr,
-               "hopper run: note: {}: collisions.u_cut = 0 with {} < 1 lets a dense pile collapse "
-               "inelastically (ever more collisions per time unit: the run may crawl); the model's cutoff is "
-               "u_cut > 0 (paper: 1e-3)\n",
-               opt.scene_path,
-               scene.restitution < 1 ? fmt::format("collisions.restitution = {}", scene.restitution)
-                                     : fmt::format("collisions.wall_normal = {}", scene.wall_normal));
-  std::filesystem::path out(opt.output);
-  if (!opt.ignore_memory) {
-    try {
-      scene::check_memory(scene, scene::machine_memory());
-    } catch (const Error& e) {
-      throw Error(fmt::format("{}: {} (--ignore-memory runs it anyway)", opt.scene_path, e.what()));
-    }
-  }
-  // A file-size limit (ulimit -f) then fails a write with a message instead of killing the run.
-  std::signal(SIGXFSZ, SIG_IGN);
-  // The engine's own checks (disks that do not fit, a periodic box too narrow
-  // for its cell grid) are scene errors too: say which file they come from.
-  engine::Simulation sim = [&] {
-    try {
-      return engine::Simulation(scene);
-    } catch (const Error& e) {
-      throw Error(fmt::format("{}: {}", opt.scene_path, e.what()));
-    }
-  }();
-  // Fails here, before simulating, if unwritable or claimed by another run.
-  io::RunWriter writer(out, scene, sim.radius(), sim.species(), opt.force, author);
+namespace fs = std::filesystem;
 
+bool same_scene(const SceneDesc& a, const SceneDesc& b) {
+  return scene::scene_to_toml(a) == scene::scene_to_toml(b) && a.seed == b.seed;
+}
+
+// An interrupted run that may be continued: its scene and, if one was
+// taken, its last checkpoint (checked against the .part and this program).
+struct Continuation {
+  fs::path part, out;
+  SceneDesc scene;
+  std::optional<io::Checkpoint> checkpoint;  // none: run again from t = 0
+};
+
+// Reads and checks everything --resume needs; writes nothing. Throws Error
+// naming the file and what is wrong.
+Continuation load_continuation(const fs::path& part) {
+  Continuation c;
+  c.part = part;
+  const std::string name = part.string();
+  if (part.extension() != ".part")
+    throw Error(fmt::format("{}: --resume takes an interrupted run's OUT.h5.part", name));
+  c.out = part.parent_path() / part.stem();
+  std::error_code ec;
+  if (!fs::exists(part, ec)) throw Error(fmt::format("{}: no such file: nothing to resume", name));
+  if (fs::exists(c.out, ec))
+    throw Error(fmt::format("{}: {} exists: the run was completed; nothing to resume", name, c.out.string()));
+  io::Creator creator;
+  try {
+    io::RunReader part_file(part);
+    if (part_file.status().complete) throw Error("is marked complete");
+    c.scene = part_file.scene();
+    creator = part_file.creator();
+  } catch (const Error& e) {
+    throw Error(fmt::format("{}: cannot be resumed: {}", name, e.what()));
+  }
+  const fs::path ckpt = io::checkpoint_path(part);
+  if (!fs::exists(ckpt, ec)) return c;
+  io::Checkpoint k = io::read_checkpoint(ckpt);
+  const std::string mine = version_with_commit();
+  const std::string where = ckpt.string();
+  if (k.version != mine)
+    throw Error(fmt::format("{}: written by hopperflow {}, this is {}: another build may change the trajectory at "
+                            "round-off; resume it with the program that started the run, or run it again from the "
+                            "start (--force)",
+                            where, k.version, mine));
+  if (creator.version != k.version)
+    throw Error(fmt::format("{}: written by hopperflow {}, but {} by {}: the checkpoint belongs to another run file",
+                            where, k.version, name, creator.version));
+  SceneDesc scene;
+  try {
+    scene = scene::parse_scene_text(k.scene_toml, where);
+  } catch (const Error& e) {
+    throw Error(fmt::format("{}: damaged scene text: {}", where, e.what()));
+  }
+  if (!same_scene(scene, c.scene) || k.seed != c.scene.seed)
+    throw Error(fmt::format("{}: its scene or seed differs from {}'s: the checkpoint belongs to another run", where,
+                            name));
+  c.scene = std::move(scene);
+  c.checkpoint = std::move(k);
+  return c;
+}
+
+// Simulates `sim` to the end of its scene, appending to `writer` and taking
+// checkpoints; closes the file as complete or incomplete and reports.
+// `before`: what a continued run did before its checkpoint (zero for a new run).
+struct Before {
+  double wall_seconds = 0.0;
+  std::int64_t frames = 0;
+  std::uint64_t events = 0, collisions = 0;
+};
+
+void simulate(const RunOptions& opt, const SceneDesc& scene, const std::string& scene_label, engine::Simulation& sim,
+              io::RunWriter& writer, JamWatch& jam, const Before& before, const fs::path& out) {
+  const double wall_before = before.wall_seconds;
   Diagnostics last;
   ProgressLine progress(opt.quiet);
   engine::RunStats stats;
-  JamWatch jam(scene, opt.quiet);
+  const fs::path ckpt = io::checkpoint_path(writer.temp_path());
+  const std::string scene_text = io::RunWriter::stored_scene_text(scene);
+  const auto t0 = std::chrono::steady_clock::now();
+  sim.set_checkpoint_sink([&](const EngineState& state) {
+    if (jam.clogged()) return;  // the run ends at this very frame
+    io::Checkpoint c;
+    c.version = version_with_commit();
+    c.scene_toml = scene_text;
+    c.seed = scene.seed;
+    c.wall_seconds = wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    c.engine = state;
+    c.writer = writer.checkpoint();  // the frames on disk first, then the checkpoint naming them
+    c.watch = jam.state();
+    io::write_checkpoint(ckpt, c);
+  });
   {
     StopSignals signals;
     try {
@@ -177,7 +249,12 @@ void run_command(const RunOptions& opt) {
     }
   }
   progress.end();
+  const double rate = stats.wall_seconds > 0 ? static_cast<double>(stats.events) / stats.wall_seconds : 0;
+  stats.frames += before.frames;  // the whole run's, as the file holds them
+  stats.events += before.events;
+  stats.collisions += before.collisions;
   io::RunStatus status = status_of(stats);
+  status.wall_seconds += wall_before;
   // A hopper that clogged and was stopped for it (run.stop_when_clogged) has
   // ended as its scene asked: a complete run, its reason recorded in the file.
   const bool clogged = jam.clogged() && StopSignals::signal() == 0;
@@ -186,23 +263,26 @@ void run_command(const RunOptions& opt) {
   if (!complete) {
     if (status.stop_reason.empty()) status.stop_reason = StopSignals::signal() ? "signal" : "stopped early";
     writer.close_incomplete(status);
-    fmt::print(stderr, "hopper run: stopped at t = {:.2f} of {:g} ({}); {} finished frames (t < {:g}) are in {} (marked incomplete)\n",
-               stats.sim_time, scene.duration, status.stop_reason, stats.frames, stats.frames * scene.tau,
-               writer.temp_path().string());
+    std::error_code ec;
+    fmt::print(stderr, "hopper run: stopped at t = {:.2f} of {:g} ({}); the finished frames are in {} (marked incomplete){}\n",
+               stats.sim_time, scene.duration, status.stop_reason, writer.temp_path().string(),
+               fs::exists(ckpt, ec) ? fmt::format("; hopper run --resume {} continues it", writer.temp_path().string()) : "");
     if (StopSignals::signal()) throw ExitCode{130};
-    throw Error(fmt::format("run of {} did not complete: {}", opt.scene_path, status.stop_reason));
+    throw Error(fmt::format("run of {} did not complete: {}", scene_label, status.stop_reason));
   }
   writer.finish(status);
+  std::error_code rm;
+  fs::remove(ckpt, rm);  // the run is complete: nothing to resume
+  fs::remove(ckpt.string() + ".tmp", rm);
   if (clogged)
     fmt::print(stderr, "hopper run: {}; stopped at t = {:.2f} of {:g}, {} frames in {}\n", jam.reason(), stats.sim_time,
                scene.duration, stats.frames, out.string());
 
   std::error_code ec;
   auto bytes = std::filesystem::file_size(out, ec);
-  double rate = stats.wall_seconds > 0 ? static_cast<double>(stats.events) / stats.wall_seconds : 0;
   if (opt.json) {
     const nlohmann::json j = {
-        {"output", out.string()},      {"scene", scene.name},        {"scene_file", opt.scene_path},
+        {"output", out.string()},      {"scene", scene.name},        {"scene_file", scene_label},
         {"particles", scene.n},        {"seed", scene.seed},         {"complete", true},
         {"stop_reason", status.stop_reason}, {"clogged", clogged},   {"sim_time", stats.sim_time},
         {"frames", stats.frames},      {"collisions", stats.collisions}, {"events", stats.events},
@@ -227,14 +307,125 @@ void run_command(const RunOptions& opt) {
       out.string(), static_cast<double>(bytes) / 1e6);
 }
 
+// A run from t = 0 of `scene` (parsed from `scene_label`) into `out`.
+void run_fresh(const RunOptions& opt, const SceneDesc& scene, const std::string& scene_label, const fs::path& out,
+               bool force) {
+  const io::Author author = opt.author.empty() ? io::Author::from_environment() : io::Author::parse(opt.author);
+  // Allowed (an elastic gas needs it), but with dissipation it removes the
+  // model's guard against inelastic collapse: say so before a run that may crawl.
+  if (scene.u_cut == 0 && (scene.restitution < 1 || scene.wall_normal < 1))
+    fmt::print(stderr,
+               "hopper run: note: {}: collisions.u_cut = 0 with {} < 1 lets a dense pile collapse "
+               "inelastically (ever more collisions per time unit: the run may crawl); the model's cutoff is "
+               "u_cut > 0 (paper: 1e-3)\n",
+               scene_label,
+               scene.restitution < 1 ? fmt::format("collisions.restitution = {}", scene.restitution)
+                                     : fmt::format("collisions.wall_normal = {}", scene.wall_normal));
+  if (!opt.ignore_memory) {
+    try {
+      scene::check_memory(scene, scene::machine_memory());
+    } catch (const Error& e) {
+      throw Error(fmt::format("{}: {} (--ignore-memory runs it anyway)", scene_label, e.what()));
+    }
+  }
+  // The engine's own checks (disks that do not fit, a periodic box too narrow
+  // for its cell grid) are scene errors too: say which file they come from.
+  engine::Simulation sim = [&] {
+    try {
+      return engine::Simulation(scene);
+    } catch (const Error& e) {
+      throw Error(fmt::format("{}: {}", scene_label, e.what()));
+    }
+  }();
+  // Fails here, before simulating, if unwritable or claimed by another run.
+  io::RunWriter writer(out, scene, sim.radius(), sim.species(), force, author);
+  std::error_code ec;
+  fs::remove(io::checkpoint_path(writer.temp_path()), ec);  // an earlier run's, now replaced
+  JamWatch jam(scene, opt.quiet);
+  simulate(opt, scene, scene_label, sim, writer, jam, Before{}, out);
+}
+
+// Continues an interrupted run from its last checkpoint (from t = 0 if it has none).
+void run_continued(const RunOptions& opt, const Continuation& c) {
+  const std::string label = c.part.string();
+  if (!c.checkpoint) {
+    if (!opt.quiet)
+      fmt::print(stderr, "hopper run: {} has no checkpoint yet: running it again from t = 0\n", label);
+    return run_fresh(opt, c.scene, label, c.out, true);
+  }
+  const io::Checkpoint& k = *c.checkpoint;
+  const std::string ckpt = io::checkpoint_path(c.part).string();
+  engine::Simulation sim = [&] {
+    try {
+      return engine::Simulation(c.scene, k.engine);
+    } catch (const Error& e) {
+      throw Error(fmt::format("{}: {}", ckpt, e.what()));
+    }
+  }();
+  io::RunWriter writer(c.out, c.scene, sim.radius().size(), k.writer);
+  JamWatch jam(c.scene, opt.quiet);
+  jam.restore(k.watch);
+  if (!opt.quiet)
+    fmt::print(stderr, "hopper run: resuming {} from its checkpoint at t = {:g} (frame {} of {})\n", label,
+               k.engine.time, k.engine.frame, static_cast<std::int64_t>(std::floor(c.scene.duration / c.scene.tau + 1e-9)));
+  simulate(opt, c.scene, label, sim, writer, jam,
+           Before{k.wall_seconds, k.engine.frame, k.engine.events, k.engine.collisions}, c.out);
+}
+
+void run_command(const RunOptions& opt) {
+  // A file-size limit (ulimit -f) then fails a write with a message instead of killing the run.
+  std::signal(SIGXFSZ, SIG_IGN);
+  if (!opt.resume.empty()) {
+    if (!opt.scene_path.empty() || !opt.output.empty() || !opt.sets.empty())
+      throw CLI::ValidationError("--resume", "takes no scene, -o or --set: the checkpoint holds the run's scene");
+    return run_continued(opt, load_continuation(opt.resume));
+  }
+  if (opt.scene_path.empty() || opt.output.empty())
+    throw CLI::RequiredError(opt.scene_path.empty() ? "scene (or --resume OUT.h5.part)" : "--output (or --resume OUT.h5.part)");
+  const SceneDesc scene = scene::parse_scene_file(opt.scene_path, opt.sets);
+  const fs::path out(opt.output);
+  if (opt.keep_on) {
+    // Safe to repeat: a complete run of this scene is kept, an interrupted one continued.
+    std::error_code ec;
+    if (fs::exists(out, ec)) {
+      try {
+        io::RunReader done(out);
+        if (done.status().complete && same_scene(done.scene(), scene)) {
+          if (!opt.quiet) fmt::print(stderr, "hopper run: {} is complete: nothing to do\n", out.string());
+          return;
+        }
+      } catch (const Error&) {
+      }
+    }
+    const fs::path part = out.string() + ".part";
+    if (!fs::exists(out, ec) && fs::exists(part, ec)) {
+      std::optional<Continuation> c;
+      try {
+        c = load_continuation(part);
+        if (!same_scene(c->scene, scene))
+          throw Error(fmt::format("{}: holds a run of another scene than {} with these --set values", part.string(),
+                                  opt.scene_path));
+      } catch (const Error& e) {
+        if (!opt.force) throw Error(fmt::format("{} (--force runs it again from the start)", e.what()));
+        fmt::print(stderr, "hopper run: {}; running it again from the start (--force)\n", e.what());
+        c.reset();
+      }
+      if (c) return run_continued(opt, *c);
+    }
+  }
+  run_fresh(opt, scene, opt.scene_path, out, opt.force);
+}
+
 }  // namespace
 
 void add_run_command(CLI::App& app) {
   auto opt = std::make_shared<RunOptions>();
   auto* cmd = app.add_subcommand("run", "Simulate a scene and write its H5MD run file");
-  cmd->add_option("scene", opt->scene_path, "Scene file (TOML), e.g. scenes/paper.toml")->required();
-  cmd->add_option("-o,--output", opt->output, "Run file to write (written as OUT.part, renamed when complete)")
-      ->required();
+  cmd->add_option("scene", opt->scene_path, "Scene file (TOML), e.g. scenes/paper.toml");
+  cmd->add_option("-o,--output", opt->output, "Run file to write (written as OUT.part, renamed when complete)");
+  cmd->add_option("--resume", opt->resume,
+                  "Continue the interrupted run OUT.h5.part from its last checkpoint (OUT.h5.part.ckpt; from t = 0 "
+                  "if it has none): the finished file is the one an uninterrupted run writes");
   cmd->add_option("--set", opt->sets, "Override a scene key: --set hopper.opening=4.5 (value parsed as TOML)")
       ->take_all()
       ->allow_extra_args(false);
@@ -254,6 +445,9 @@ void add_run_command(CLI::App& app) {
   cmd->add_flag("-q,--quiet", opt->quiet, "No progress line and no summary");
   cmd->add_flag("--json", opt->json, "Print the summary as JSON on stdout (progress stays on stderr)");
   cmd->add_flag("--force", opt->force, "Replace an existing run file (or an interrupted run's .part); never any other file");
+  cmd->add_flag("--continue", opt->keep_on,
+                "Safe to repeat: continue OUT.h5.part if it is a run of this scene, do nothing if OUT.h5 is a "
+                "complete one (with --force, anything else is run again from the start)");
   cmd->add_flag("--ignore-memory", opt->ignore_memory, "Run a scene whose memory estimate exceeds this machine's memory");
   cmd->callback([opt] { run_command(*opt); });
 }

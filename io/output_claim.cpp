@@ -100,6 +100,33 @@ OutputClaim::OutputClaim(fs::path path, bool force)
   if (fd_ < 0) throw Error(fmt::format("{}: another process keeps replacing it", part_.string()));
 }
 
+OutputClaim::OutputClaim(fs::path path, Resume)
+    : path_(std::move(path)), part_(path_.string() + ".part"), force_(false) {
+  std::error_code ec;
+  if (fs::exists(path_, ec))
+    throw Error(fmt::format("{}: exists: the run was completed (or -o names another file); nothing to resume",
+                            path_.string()));
+  struct stat st {};
+  if (lstat(part_.c_str(), &st) != 0) throw Error(fmt::format("{}: no such file: nothing to resume", part_.string()));
+  if (!S_ISREG(st.st_mode)) throw Error(fmt::format("{}: exists and is not a regular file", part_.string()));
+  const int fd = ::open(part_.c_str(), O_RDWR | O_CLOEXEC | O_NOFOLLOW | O_NONBLOCK);
+  if (fd < 0) throw Error(fmt::format("{}: cannot open: {}", part_.string(), std::strerror(errno)));
+  if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    const int err = errno;
+    ::close(fd);
+    if (err == EWOULDBLOCK)
+      throw Error(fmt::format("{}: is being written by another process (is the run still going?); nothing was changed",
+                              part_.string()));
+    throw Error(fmt::format("{}: cannot lock: {}", part_.string(), std::strerror(err)));
+  }
+  fd_ = fd;
+  if (!is_run_file(part_)) {
+    ::close(fd_);
+    fd_ = -1;
+    throw Error(fmt::format("{}: is not a readable hopperflow run file: cannot resume it", part_.string()));
+  }
+}
+
 OutputClaim::~OutputClaim() {
   if (fd_ >= 0) ::close(fd_);
 }

@@ -17,6 +17,10 @@ class OutputClaim {
   // force: replace an existing run file (complete or an interrupted .part);
   // a file that is not a run file of this program is never replaced.
   OutputClaim(std::filesystem::path path, bool force);
+  // Resuming: the .part must exist and be a run file, `path` must not exist;
+  // the .part is locked and kept as it is.
+  struct Resume {};
+  OutputClaim(std::filesystem::path path, Resume);
   ~OutputClaim();
   OutputClaim(const OutputClaim&) = delete;
   OutputClaim& operator=(const OutputClaim&) = delete;

@@ -3,6 +3,11 @@
 
 #include <fmt/core.h>
 
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <optional>
@@ -54,6 +59,32 @@ class AppendColumn {
     dset_ = Handle(h5::check(H5Dcreate2(parent, name, file_type, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
                              ctx_, fmt::format("cannot create dataset {}", name)));
   }
+
+  // An existing dataset of the file, to be continued after its first `rows`
+  // rows (cut()): throws Error if it has another shape or fewer rows.
+  AppendColumn(hid_t parent, const char* name, hid_t mem_type, std::vector<hsize_t> row_dims, hsize_t rows,
+               const std::string& ctx)
+      : mem_type_(mem_type), row_dims_(std::move(row_dims)), ctx_(ctx) {
+    elem_size_ = H5Tget_size(mem_type);
+    row_elems_ = 1;
+    for (auto d : row_dims_) row_elems_ *= d;
+    dset_ = Handle(h5::check(H5Dopen2(parent, name, H5P_DEFAULT), ctx_, fmt::format("cannot open dataset {}", name)));
+    const std::vector<hsize_t> dims = h5::dataset_dims(dset_.get(), ctx_);
+    if (dims.size() != row_dims_.size() + 1 || !std::equal(row_dims_.begin(), row_dims_.end(), dims.begin() + 1))
+      throw Error(fmt::format("{}: dataset {} has another shape than this run's", ctx_, name));
+    if (dims[0] < rows)
+      throw Error(fmt::format("{}: dataset {} holds {} rows, the checkpoint needs {} (the file lost frames it had "
+                              "flushed, or the checkpoint is another file's)",
+                              ctx_, name, dims[0], rows));
+    written_ = rows;
+  }
+  // Drops the rows after the first written_ (a resumed run writes them again).
+  void cut() {
+    std::vector<hsize_t> dims{written_};
+    dims.insert(dims.end(), row_dims_.begin(), row_dims_.end());
+    h5::check_status(H5Dset_extent(dset_.get(), dims.data()), ctx_, "cannot cut a dataset back to the checkpoint");
+  }
+  hsize_t rows() const { return written_ + buffered_; }
 
   void append(const void* rows, std::size_t n_rows) {
     const char* p = static_cast<const char*>(rows);
@@ -127,6 +158,38 @@ class RunWriterImpl {
       write_status(false, RunStatus{});
       flush_file();
     });
+  }
+
+  RunWriterImpl(const fs::path& path, const SceneDesc& scene, std::size_t disks, const WriterState& w)
+      : path_(path), part_(path.string() + ".part"), scene_(scene), ctx_(part_.string()), n_(disks),
+        grid_(FieldGrid::make(scene.field_box, scene.width, scene.height)) {
+    h5::silence_errors();
+    claim_.emplace(path, OutputClaim::Resume{});
+    file_ = Handle(h5::check(H5Fopen(part_.string().c_str(), H5F_ACC_RDWR, file_access().get()), ctx_,
+                             "cannot open the run file to resume it"));
+    open_elements(w);  // only reads: a refused file is closed unchanged
+    guarded([&] { cut_columns(); });
+  }
+
+  WriterState checkpoint() {
+    if (!file_ || failed_) throw Error(fmt::format("{}: checkpoint of a closed or failed run file", ctx_));
+    guarded([&] {
+      flush();
+      // The frames must be on disk before a checkpoint names them.
+      void* handle = nullptr;
+      h5::check_status(H5Fget_vfd_handle(file_.get(), H5P_DEFAULT, &handle), ctx_, "cannot get the file descriptor");
+      if (handle && ::fsync(*static_cast<int*>(handle)) != 0)
+        throw Error(fmt::format("{}: cannot sync: {}", ctx_, std::strerror(errno)));
+    });
+    WriterState w;
+    w.frames = frames_;
+    w.pair_total = pair_total_;
+    w.last_time = last_.sim_time;
+    w.last_events = last_.events;
+    w.last_collisions = last_.collisions;
+    w.image_count = image_count_;
+    w.last_position = last_position_;
+    return w;
   }
 
   ~RunWriterImpl() {
@@ -296,7 +359,7 @@ class RunWriterImpl {
 
     Handle params = h5::create_group(f, "parameters", ctx_);
     h5::write_attr(params.get(), "seed", static_cast<std::uint64_t>(scene_.seed), ctx_);
-    std::string text = scene_.toml_text.empty() ? scene::scene_to_toml(scene_) : scene_.toml_text;
+    const std::string text = RunWriter::stored_scene_text(scene_);
     h5::write_string_dataset(params.get(), "scene_toml", text, ctx_);
     Handle values = h5::create_group(params.get(), "scene", ctx_);
     for (const auto& [key, value] : scene::scene_values(scene_)) {
@@ -331,6 +394,84 @@ class RunWriterImpl {
                        ctx_, "cannot link time");
     }
     return e;
+  }
+
+  // The resumed file's elements, each to be continued after the checkpoint's rows.
+  void open_elements(const WriterState& w) {
+    const hsize_t n = n_, ny = grid_.ny, nx = grid_.nx;
+    const auto frames = static_cast<hsize_t>(w.frames);
+    const auto every = [&](std::int64_t k) { return k > 0 ? (frames + k - 1) / static_cast<hsize_t>(k) : 0; };
+    const hsize_t traj = every(scene_.trajectory_every), pairs = every(scene_.pairs_every);
+    auto open_group = [&](const char* p) {
+      return Handle(h5::check(H5Gopen2(file_.get(), p, H5P_DEFAULT), ctx_, fmt::format("cannot open group {}", p)));
+    };
+    auto open_element = [&](const char* p, hid_t mem, std::vector<hsize_t> row_dims, hsize_t rows) {
+      Element e;
+      e.group = open_group(p);
+      e.value = AppendColumn(e.group.get(), "value", mem, std::move(row_dims), rows, ctx_);
+      return e;
+    };
+    collisions_ = open_element(layout::kCollisions, H5T_NATIVE_UINT32, {n}, frames);
+    frame_step_ = AppendColumn(collisions_.group.get(), "step", H5T_NATIVE_INT64, {}, frames, ctx_);
+    frame_time_ = AppendColumn(collisions_.group.get(), "time", H5T_NATIVE_DOUBLE, {}, frames, ctx_);
+    position_ = open_element(layout::kPosition, H5T_NATIVE_FLOAT, {n, 2}, traj);
+    traj_step_ = AppendColumn(position_.group.get(), "step", H5T_NATIVE_INT64, {}, traj, ctx_);
+    traj_time_ = AppendColumn(position_.group.get(), "time", H5T_NATIVE_DOUBLE, {}, traj, ctx_);
+    velocity_ = open_element(layout::kVelocity, H5T_NATIVE_FLOAT, {n, 2}, traj);
+    if (periodic()) {
+      image_ = open_element(layout::kImage, H5T_NATIVE_INT32, {n, 2}, traj);
+      if (w.image_count.size() != 2 * n_ || w.last_position.size() != (frames > 0 ? n_ : 0))
+        throw Error(fmt::format("{}: the checkpoint's periodic images are not for {} disks", ctx_, n_));
+    }
+    image_count_ = w.image_count;
+    last_position_ = w.last_position;
+    for (auto name : layout::kSeriesNames) {
+      std::string p = fmt::format("{}/{}", layout::kObservables, name);
+      series_.push_back(open_element(p.c_str(), H5T_NATIVE_DOUBLE, {}, frames));
+    }
+    stress_ = open_element(layout::kSystemStress, H5T_NATIVE_DOUBLE, {2, 2}, frames);
+    for (auto name : kFieldNames) {
+      std::string p = fmt::format("{}{}", layout::kFieldPrefix, name);
+      fields_.push_back(open_element(p.c_str(), H5T_NATIVE_FLOAT, {ny, nx}, frames));
+    }
+    pairs_group_ = open_group(layout::kPairs);
+    const auto pair_rows = static_cast<hsize_t>(w.pair_total);
+    pair_step_ = AppendColumn(pairs_group_.get(), "step", H5T_NATIVE_INT64, {}, pairs, ctx_);
+    pair_offset_ = AppendColumn(pairs_group_.get(), "offset", H5T_NATIVE_INT64, {}, pairs + 1, ctx_);
+    pair_i_ = AppendColumn(pairs_group_.get(), "i", H5T_NATIVE_UINT32, {}, pair_rows, ctx_);
+    pair_j_ = AppendColumn(pairs_group_.get(), "j", H5T_NATIVE_UINT32, {}, pair_rows, ctx_);
+    pair_count_ = AppendColumn(pairs_group_.get(), "count", H5T_NATIVE_UINT32, {}, pair_rows, ctx_);
+    frames_ = w.frames;
+    pair_total_ = w.pair_total;
+    last_ = {w.last_time, w.last_events, w.last_collisions};
+    // The frames the checkpoint names must be this file's: the last one's end
+    // time, event count and pair total agree.
+    if (frames > 0) {
+      double t = 0, events = 0;
+      h5::read_rows(frame_time_.id(), H5T_NATIVE_DOUBLE, frames - 1, 1, &t, ctx_);
+      h5::read_rows(series_[2].value.id(), H5T_NATIVE_DOUBLE, frames - 1, 1, &events, ctx_);
+      // (A frame's end is its start plus its own tau, which round-off may set a last bit off scene.tau.)
+      if (!(std::abs(t + scene_.tau - w.last_time) <= 1e-9 * std::max(1.0, w.last_time)) ||
+          events != static_cast<double>(w.last_events))
+        throw Error(fmt::format("{}: frame {} ends at t = {} with {} events, its checkpoint says t = {} with {}: the "
+                                "checkpoint belongs to another run file",
+                                ctx_, frames - 1, t + scene_.tau, events, w.last_time, w.last_events));
+    }
+    std::int64_t offset = 0;
+    h5::read_rows(pair_offset_.id(), H5T_NATIVE_INT64, pairs, 1, &offset, ctx_);
+    if (offset != w.pair_total)
+      throw Error(fmt::format("{}: {} pair rows up to frame {}, its checkpoint says {}: the checkpoint belongs to "
+                              "another run file", ctx_, offset, frames, w.pair_total));
+  }
+
+  void cut_columns() {
+    for (AppendColumn* c : {&frame_step_, &frame_time_, &collisions_.value, &position_.value, &velocity_.value,
+                            &traj_step_, &traj_time_, &stress_.value, &pair_step_, &pair_offset_, &pair_i_, &pair_j_,
+                            &pair_count_})
+      c->cut();
+    if (periodic()) image_.value.cut();
+    for (auto& e : series_) e.value.cut();
+    for (auto& e : fields_) e.value.cut();
   }
 
   void create_elements() {
@@ -560,6 +701,12 @@ Author Author::from_environment() {
   Author a;
   a.name = fmt::format("unknown (login {}; set --author or HOPPERFLOW_AUTHOR)", user && *user ? user : "unknown");
   return a;
+}
+RunWriter::RunWriter(const fs::path& path, const SceneDesc& scene, std::size_t disks, const WriterState& resume)
+    : impl_(std::make_unique<RunWriterImpl>(path, scene, disks, resume)) {}
+WriterState RunWriter::checkpoint() { return impl_->checkpoint(); }
+std::string RunWriter::stored_scene_text(const SceneDesc& scene) {
+  return scene.toml_text.empty() ? scene::scene_to_toml(scene) : scene.toml_text;
 }
 RunWriter::~RunWriter() = default;
 void RunWriter::append(const Frame& frame) { impl_->append(frame); }

@@ -23,6 +23,7 @@
 
 #include "core/frame.h"
 #include "core/scene.h"
+#include "io/checkpoint_file.h"
 
 namespace hopperflow::io {
 
@@ -59,7 +60,19 @@ class RunWriter {
   RunWriter(const std::filesystem::path& path, const SceneDesc& scene,
             const std::vector<double>& radius, const std::vector<int>& species, bool force = false,
             const Author& author = Author::from_environment());
+  // Continues the interrupted run in `<path>.part` after a checkpoint: claims
+  // the .part (it must exist; `path` must not), checks that it holds the
+  // checkpoint's frames (the frame times and event counts agree), cuts every
+  // dataset back to them and appends from there. Throws Error naming the file
+  // and what is wrong, leaving the .part untouched, if it does not fit.
+  RunWriter(const std::filesystem::path& path, const SceneDesc& scene, std::size_t disks, const WriterState& resume);
   ~RunWriter();  // without finish(): behaves like close_incomplete()
+
+  // Writes every frame appended so far to disk (flush and fsync) and returns
+  // what continuing after them needs (io/checkpoint_file.h).
+  WriterState checkpoint();
+  // The scene text stored in /parameters/scene_toml.
+  static std::string stored_scene_text(const SceneDesc& scene);
 
   void append(const Frame& frame);           // frames must come in order
   void finish(const RunStatus& status);      // complete: rename .part -> path

@@ -36,7 +36,9 @@ std::vector<std::size_t> pending_items(const Plan& plan) {
 
 std::vector<std::string> item_command(const Plan& plan, std::size_t i, bool quiet) {
   auto args = run_arguments(plan, plan.items.at(i));
-  // Claimed and not finished for this plan: an interrupted .part or another scene's run is redone.
+  // Claimed and not finished for this plan: an interrupted .part of this run
+  // is continued from its checkpoint (--continue); another scene's run, or
+  // a .part that cannot be continued, is run again from the start.
   args.push_back("--force");
   if (quiet) args.push_back("--quiet");
   return args;

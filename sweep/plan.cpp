@@ -63,6 +63,9 @@ SceneDesc item_scene(const Plan& plan, const PlanItem& item) {
 std::vector<std::string> run_arguments(const Plan& plan, const PlanItem& item) {
   std::vector<std::string> args{"run", plan.scene.string(), "-o", item.output.string()};
   for (const auto& s : item.sets) args.insert(args.end(), {"--set", s});
+  // Safe to repeat (a launcher's retry, a job array resubmitted after a
+  // wall-time limit): an interrupted run is continued, a complete one kept.
+  args.push_back("--continue");
   return args;
 }
 

@@ -54,7 +54,8 @@ Plan make_plan(const SweepSpec& spec);
 // The scene a run of `item` simulates (base scene + overrides).
 SceneDesc item_scene(const Plan& plan, const PlanItem& item);
 
-// `hopper` arguments that run `item` on their own: {"run", SCENE, "-o", OUT, "--set", k=v, ...}.
+// `hopper` arguments that run `item` on their own: {"run", SCENE, "-o", OUT, "--set", k=v, ..., "--continue"}
+// (repeating them continues an interrupted run and keeps a complete one).
 std::vector<std::string> run_arguments(const Plan& plan, const PlanItem& item);
 // The same as one shell line, arguments quoted where needed.
 std::string shell_command(const std::string& executable, const std::vector<std::string>& args);

@@ -29,3 +29,7 @@ add_test(NAME build_info_sources COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/build_info_
 
 add_test(NAME cluster_recipes COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cluster_recipes.sh $<TARGET_FILE:hopper> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cluster_recipes PROPERTIES TIMEOUT 300)
+
+# Checkpoint and resume, compared dataset by dataset with h5py (tests/app/test_resume.py).
+add_test(NAME resume COMMAND ${HOPPERFLOW_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_resume.py)
+set_tests_properties(resume PROPERTIES ENVIRONMENT "HOPPER=$<TARGET_FILE:hopper>" TIMEOUT 300)

@@ -124,6 +124,38 @@ TEST_F(Sweep, TasksThenMergeGiveTheSequentialTables) {
 
 // --movies after the merge: a movie per finished run and the comparison movie,
 // each an MP4 (an ftyp box first); a sweep without --movies makes none.
+// A run killed in the middle of a checkpoint write (SIGKILL, as at a node
+// loss) is continued from its last checkpoint by the next --task of its item,
+// and the sweep ends with the sequential sweep's tables.
+TEST_F(Sweep, AKilledRunIsContinuedFromItsCheckpoint) {
+  std::string text = test::tiny_scene(5);
+  text.replace(text.find("[run]"), 5, "[run]\ncheckpoint_every = 0.25");
+  std::ofstream(dir_ / "ckpt.toml") << text;
+  const std::string sweep_spec =
+      fmt::format("--scene {} --openings 3 --seeds 1,2 --duration 2", (dir_ / "ckpt.toml").string());
+  const fs::path seq = dir_ / "seq", dist = dir_ / "dist";
+  ASSERT_EQ(hopper(fmt::format("reproduce {} --quiet --jobs 1 -o {}", sweep_spec, seq.string())).status, 0);
+  ASSERT_EQ(hopper(fmt::format("reproduce {} --plan -o {}", sweep_spec, dist.string())).status, 0);
+  Result killed = shell(fmt::format("HOPPERFLOW_TEST_KILL_IN_CHECKPOINT=3 {} reproduce --task 0 -o {}", HOPPER_EXE,
+                                    dist.string()));
+  EXPECT_NE(killed.status, 0) << killed.output;
+  const fs::path part = dist / "runs" / "A3_seed1.h5.part";
+  ASSERT_TRUE(fs::exists(part)) << killed.output;
+  ASSERT_TRUE(fs::exists(part.string() + ".ckpt"));
+  EXPECT_GT(io::RunReader(part).frame_count(), 0);
+  hopper(fmt::format("reproduce --merge -o {}", dist.string()));
+  EXPECT_NE(read(dist / "report.md").find("partial"), std::string::npos) << read(dist / "report.md");
+  Result again = hopper(fmt::format("reproduce --task 0 -o {}", dist.string()));
+  ASSERT_EQ(again.status, 0) << again.output;
+  EXPECT_NE(again.output.find("resuming " + part.string() + " from its checkpoint at t = 0.5"), std::string::npos)
+      << again.output;
+  EXPECT_FALSE(fs::exists(part));
+  EXPECT_FALSE(fs::exists(part.string() + ".ckpt"));
+  ASSERT_EQ(hopper(fmt::format("reproduce --task 1 -o {} --quiet", dist.string())).status, 0);
+  ASSERT_EQ(hopper(fmt::format("reproduce --merge -o {}", dist.string())).status, 0);
+  expect_same_tables(seq, dist);
+}
+
 TEST_F(Sweep, MoviesAreRenderedAfterTheMerge) {
   const fs::path d = dir_ / "movies";
   const std::string one = fmt::format("--scene {} --openings 3,3.5 --duration 2 --quiet -o {}",
