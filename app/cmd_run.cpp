@@ -218,8 +218,11 @@ void simulate(const RunOptions& opt, const SceneDesc& scene, const std::string& 
   const fs::path ckpt = io::checkpoint_path(writer.temp_path());
   const std::string scene_text = io::RunWriter::stored_scene_text(scene);
   const auto t0 = std::chrono::steady_clock::now();
+  std::int64_t checkpoints = 0;
+  double checkpoint_seconds = 0.0;  // wall time in the sink: flush, fsync, the checkpoint's write
   sim.set_checkpoint_sink([&](const EngineState& state) {
     if (jam.clogged()) return;  // the run ends at this very frame
+    const auto c0 = std::chrono::steady_clock::now();
     io::Checkpoint c;
     c.version = version_with_commit();
     c.scene_toml = scene_text;
@@ -229,6 +232,8 @@ void simulate(const RunOptions& opt, const SceneDesc& scene, const std::string& 
     c.writer = writer.checkpoint();  // the frames on disk first, then the checkpoint naming them
     c.watch = jam.state();
     io::write_checkpoint(ckpt, c);
+    ++checkpoints;
+    checkpoint_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
   });
   {
     StopSignals signals;
@@ -270,8 +275,10 @@ void simulate(const RunOptions& opt, const SceneDesc& scene, const std::string& 
     if (StopSignals::signal()) throw ExitCode{130};
     throw Error(fmt::format("run of {} did not complete: {}", scene_label, status.stop_reason));
   }
+  std::error_code rm, size_ec;
+  std::uintmax_t checkpoint_bytes = checkpoints > 0 ? fs::file_size(ckpt, size_ec) : 0;
+  if (size_ec) checkpoint_bytes = 0;
   writer.finish(status);
-  std::error_code rm;
   fs::remove(ckpt, rm);  // the run is complete: nothing to resume
   fs::remove(ckpt.string() + ".tmp", rm);
   if (clogged)
@@ -288,7 +295,8 @@ void simulate(const RunOptions& opt, const SceneDesc& scene, const std::string& 
         {"frames", stats.frames},      {"collisions", stats.collisions}, {"events", stats.events},
         {"wall_seconds", stats.wall_seconds}, {"events_per_second", rate}, {"exits", last.exits},
         {"reflections", last.reflections}, {"reinsertions", last.reinsertions},
-        {"file_bytes", ec ? std::uintmax_t{0} : bytes}};
+        {"file_bytes", ec ? std::uintmax_t{0} : bytes}, {"checkpoints", checkpoints},
+        {"checkpoint_seconds", checkpoint_seconds}, {"checkpoint_bytes", checkpoint_bytes}};
     fmt::print("{}\n", j.dump(2));
     return;
   }
@@ -375,13 +383,7 @@ void run_continued(const RunOptions& opt, const Continuation& c) {
 void run_command(const RunOptions& opt) {
   // A file-size limit (ulimit -f) then fails a write with a message instead of killing the run.
   std::signal(SIGXFSZ, SIG_IGN);
-  if (!opt.resume.empty()) {
-    if (!opt.scene_path.empty() || !opt.output.empty() || !opt.sets.empty())
-      throw CLI::ValidationError("--resume", "takes no scene, -o or --set: the checkpoint holds the run's scene");
-    return run_continued(opt, load_continuation(opt.resume));
-  }
-  if (opt.scene_path.empty() || opt.output.empty())
-    throw CLI::RequiredError(opt.scene_path.empty() ? "scene (or --resume OUT.h5.part)" : "--output (or --resume OUT.h5.part)");
+  if (!opt.resume.empty()) return run_continued(opt, load_continuation(opt.resume));
   const SceneDesc scene = scene::parse_scene_file(opt.scene_path, opt.sets);
   const fs::path out(opt.output);
   if (opt.keep_on) {
@@ -449,6 +451,16 @@ void add_run_command(CLI::App& app) {
                 "Safe to repeat: continue OUT.h5.part if it is a run of this scene, do nothing if OUT.h5 is a "
                 "complete one (with --force, anything else is run again from the start)");
   cmd->add_flag("--ignore-memory", opt->ignore_memory, "Run a scene whose memory estimate exceeds this machine's memory");
+  // A scene and -o, or --resume alone: checked as the command line is parsed (usage errors).
+  cmd->parse_complete_callback([opt] {
+    if (!opt->resume.empty()) {
+      if (!opt->scene_path.empty() || !opt->output.empty() || !opt->sets.empty())
+        throw CLI::ValidationError("--resume", "takes no scene, -o or --set: the checkpoint holds the run's scene");
+    } else if (opt->scene_path.empty() || opt->output.empty()) {
+      throw CLI::RequiredError(opt->scene_path.empty() ? "scene (or --resume OUT.h5.part)"
+                                                       : "--output (or --resume OUT.h5.part)");
+    }
+  });
   cmd->callback([opt] { run_command(*opt); });
 }
 

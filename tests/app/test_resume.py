@@ -305,7 +305,7 @@ class Resume(unittest.TestCase):
         self.assertIn("OUT.h5.part", r.stderr)
         r = hopper("run", "--resume", part, "--set", "run.seed=2")
         self.assertEqual(r.returncode, 2)  # a usage error
-        self.assertIn("--resume takes no scene", r.stderr)
+        self.assertIn("--resume: takes no scene", r.stderr)
         # A complete run is not resumed.
         self.resume_to_end(part)
         r = hopper("run", "--resume", part)
