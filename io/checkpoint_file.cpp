@@ -49,6 +49,9 @@ class Out {
     const char* p = reinterpret_cast<const char*>(v.data());
     bytes.insert(bytes.end(), p, p + v.size() * sizeof(T));
   }
+  template <class T>
+  void operator()(const T& v) { put(v); }
+  void operator()(bool v) { put<std::uint8_t>(v ? 1 : 0); }
   void append(const char* p, std::size_t n) { bytes.insert(bytes.end(), p, p + n); }
   std::vector<char> bytes;
 };
@@ -75,6 +78,13 @@ class In {
     if (n) std::memcpy(v.data(), p_, n * sizeof(T));
     p_ += n * sizeof(T);
   }
+  template <class T>
+  void operator()(T& v) { get(v); }
+  void operator()(bool& v) {
+    std::uint8_t b = 0;
+    get(b);
+    v = b != 0;
+  }
   bool done() const { return p_ == end_; }
 
  private:
@@ -92,68 +102,38 @@ class In {
   std::string ctx_;
 };
 
-void put_payload(Out& o, const Checkpoint& c) {
-  o.put(c.version);
-  o.put(c.scene_toml);
-  o.put(c.seed);
-  o.put(c.wall_seconds);
-  const EngineState& e = c.engine;
-  o.put(e.time);
-  o.put(e.frame);
-  o.put(e.natural_rate);
-  o.put(e.rng);
-  for (std::uint64_t v : {e.events, e.collisions, e.wall_collisions, e.exits, e.reflections, e.reinsertions, e.stale,
-                          e.box_exits, e.predictions})
-    o.put(v);
-  o.put(e.species);
-  o.put(e.position);
-  o.put(e.velocity);
-  o.put(e.counter);
-  o.put(e.reinsert_at);
-  const WriterState& w = c.writer;
-  o.put(w.frames);
-  o.put(w.pair_total);
-  o.put(w.last_time);
-  o.put(w.last_events);
-  o.put(w.last_collisions);
-  o.put(w.image_count);
-  o.put(w.last_position);
-  o.put(c.watch.quiet_since);
-  o.put(c.watch.at_outlet);
-  o.put<std::uint8_t>(c.watch.warned ? 1 : 0);
-}
-
-void get_payload(In& in, Checkpoint& c) {
-  in.get(c.version);
-  in.get(c.scene_toml);
-  in.get(c.seed);
-  in.get(c.wall_seconds);
-  EngineState& e = c.engine;
-  in.get(e.time);
-  in.get(e.frame);
-  in.get(e.natural_rate);
-  in.get(e.rng);
-  for (std::uint64_t* v : {&e.events, &e.collisions, &e.wall_collisions, &e.exits, &e.reflections, &e.reinsertions,
-                           &e.stale, &e.box_exits, &e.predictions})
-    in.get(*v);
-  in.get(e.species);
-  in.get(e.position);
-  in.get(e.velocity);
-  in.get(e.counter);
-  in.get(e.reinsert_at);
-  WriterState& w = c.writer;
-  in.get(w.frames);
-  in.get(w.pair_total);
-  in.get(w.last_time);
-  in.get(w.last_events);
-  in.get(w.last_collisions);
-  in.get(w.image_count);
-  in.get(w.last_position);
-  in.get(c.watch.quiet_since);
-  in.get(c.watch.at_outlet);
-  std::uint8_t warned = 0;
-  in.get(warned);
-  c.watch.warned = warned != 0;
+// The payload's records in their order, for writing (Out, const Checkpoint)
+// and reading (In, Checkpoint) alike.
+template <class Archive, class C>
+void records(Archive& a, C& c) {
+  a(c.version);
+  a(c.scene_toml);
+  a(c.seed);
+  a(c.wall_seconds);
+  auto& e = c.engine;
+  a(e.time);
+  a(e.frame);
+  a(e.natural_rate);
+  a(e.rng);
+  for (auto* v : {&e.events, &e.collisions, &e.wall_collisions, &e.exits, &e.reflections, &e.reinsertions, &e.stale,
+                  &e.box_exits, &e.predictions})
+    a(*v);
+  a(e.species);
+  a(e.position);
+  a(e.velocity);
+  a(e.counter);
+  a(e.reinsert_at);
+  auto& w = c.writer;
+  a(w.frames);
+  a(w.pair_total);
+  a(w.last_time);
+  a(w.last_events);
+  a(w.last_collisions);
+  a(w.image_count);
+  a(w.last_position);
+  a(c.watch.quiet_since);
+  a(c.watch.at_outlet);
+  a(c.watch.warned);
 }
 
 void write_all(int fd, const char* p, std::size_t n, const fs::path& path) {
@@ -181,7 +161,7 @@ fs::path checkpoint_path(const fs::path& part) { return part.string() + ".ckpt";
 
 void write_checkpoint(const fs::path& path, const Checkpoint& c) {
   Out payload;
-  put_payload(payload, c);
+  records(payload, c);
   Out file;
   file.append(kMagic, sizeof kMagic);
   file.put(kCheckpointFormatVersion);
@@ -238,7 +218,7 @@ Checkpoint read_checkpoint(const fs::path& path) {
   if (fnv1a(payload, size) != stored) throw Error(fmt::format("{}: damaged (checksum mismatch)", ctx));
   Checkpoint c;
   In in(payload, size, ctx);
-  get_payload(in, c);
+  records(in, c);
   if (!in.done()) throw Error(fmt::format("{}: damaged (bytes left after the last record)", ctx));
   const std::size_t n = c.engine.position.size();
   for (std::size_t m : {c.engine.velocity.size(), c.engine.counter.size(), c.engine.reinsert_at.size(),
