@@ -164,6 +164,8 @@ class RunWriterImpl {
       : path_(path), part_(path.string() + ".part"), scene_(scene), ctx_(part_.string()), n_(disks),
         grid_(FieldGrid::make(scene.field_box, scene.width, scene.height)) {
     h5::silence_errors();
+    // A kill inside a flush: first back to the last completed flush (then the claim's lock is ours).
+    undo_journal::recover(part_);
     claim_.emplace(path, OutputClaim::Resume{});
     file_ = Handle(h5::check(H5Fopen(part_.string().c_str(), H5F_ACC_RDWR, file_access().get()), ctx_,
                              "cannot open the run file to resume it"));
