@@ -3,6 +3,7 @@
 
 #include <fmt/core.h>
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -177,11 +178,13 @@ class RunWriterImpl {
     if (!file_ || failed_) throw Error(fmt::format("{}: checkpoint of a closed or failed run file", ctx_));
     guarded([&] {
       flush();
-      // The frames must be on disk before a checkpoint names them.
-      void* handle = nullptr;
-      h5::check_status(H5Fget_vfd_handle(file_.get(), H5P_DEFAULT, &handle), ctx_, "cannot get the file descriptor");
-      if (handle && ::fsync(*static_cast<int*>(handle)) != 0)
-        throw Error(fmt::format("{}: cannot sync: {}", ctx_, std::strerror(errno)));
+      // The frames must be on disk before a checkpoint names them (fsync of
+      // any descriptor of the file writes its pages out).
+      const int fd = ::open(part_.c_str(), O_RDONLY | O_CLOEXEC);
+      const bool synced = fd >= 0 && ::fsync(fd) == 0;
+      const int err = errno;
+      if (fd >= 0) ::close(fd);
+      if (!synced) throw Error(fmt::format("{}: cannot sync: {}", ctx_, std::strerror(err)));
     });
     WriterState w;
     w.frames = frames_;
