@@ -101,6 +101,7 @@ TEST(Checkpoint, CadenceDefaultsToWorkPerDiskAndRoundsToFrames) {
 
 TEST(Checkpoint, HopperContinuesBitForBitFromEveryCheckpoint) {
   SceneDesc s = demo_hopper(3.0);  // flowing: exits, reflections, re-insertions
+  s.reinsert_velocity = ReinsertVelocity::Column;  // re-insertions draw from the generator too
   s.checkpoint_every = 0.5;
   s.trajectory_every = 1;
   expect_every_checkpoint_continues_identically(s, 5);
@@ -118,7 +119,7 @@ TEST(Checkpoint, WaitingDisksKeepTheirReinsertionTime) {
   s.height = 12;
   s.opening = 5;
   s.reflect_probability = 0.0;
-  s.reinsert_zero_velocity = true;
+  s.reinsert_velocity = ReinsertVelocity::Zero;
   s.checkpoint_every = 1.0;
   const Recorded whole = run_recording(s);
   std::size_t waiting = 0;
