@@ -1,5 +1,6 @@
 // `hopper bench [--json] [--quick] [--repeats K]`: collisions per second of
-// the engine on fixed scenes (median of K repeats, one core). Each scene is
+// the engine on fixed scenes (median of K repeats, one core). With --render
+// RUN.h5 it measures movie rendering instead (app/bench_render.h). Each scene is
 // warmed up once (into dense flow / equilibrium); every repeat continues an
 // identical copy of that state for a fixed number of collisions, so repeats
 // differ only by machine noise.
@@ -16,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "app/bench_render.h"
 #include "app/commands.h"
 #include "core/error.h"
 #include "engine/simulation.h"
@@ -178,6 +180,8 @@ void add_bench_command(CLI::App& app) {
     int repeats = 0;
     double neighbour_box = 0;  // 0: each scene's own
     std::vector<std::string> only;
+    std::string render, against;
+    std::vector<std::string> sizes;
   };
   auto opt = std::make_shared<Options>();
   cmd->add_flag("--json", opt->json, "Print the results as JSON on stdout");
@@ -188,7 +192,25 @@ void add_bench_command(CLI::App& app) {
                   "Neighbour-box half-width h for every scene, in smallest diameters (the scene key "
                   "run.neighbour_box; default 0.25): shorter lists against more rebuilds")
       ->check(CLI::Range(0.01, kMaxNeighbourBox));
+  cmd->add_option("--render", opt->render,
+                  "Measure `hopper render` on this run file instead: frames per CPU second (all threads) and per "
+                  "wall second at 1920x1080 and 3840x2160 (default 3 repeats)");
+  cmd->add_option("--against", opt->against,
+                  "With --render: another hopper binary (e.g. main's build) measured alternately with this one");
+  cmd->add_option("--size", opt->sizes, "With --render: frame sizes WxH (default 1920x1080 3840x2160)");
   cmd->callback([opt] {
+    if (opt->render.empty() && (!opt->against.empty() || !opt->sizes.empty()))
+      throw Error("hopper bench: --against and --size need --render RUN.h5");
+    if (!opt->render.empty()) {
+      RenderBenchOptions r;
+      r.run = opt->render;
+      r.against = opt->against;
+      if (!opt->sizes.empty()) r.sizes = opt->sizes;
+      if (opt->repeats > 0) r.repeats = opt->repeats;
+      r.json = opt->json;
+      run_render_bench(r);
+      return;
+    }
     const int repeats = opt->repeats > 0 ? opt->repeats : (opt->quick ? 2 : 5);
     std::vector<BenchResult> results;
     for (BenchScene b : scenes(opt->quick)) {

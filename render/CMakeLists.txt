@@ -10,7 +10,7 @@
 # A new source file is added to its list here.
 add_library(hopperflow_render_base STATIC
   color_scale.cpp colormap.cpp colormap_tables.cpp contour.cpp draw.cpp gl_context.cpp hopper_view.cpp image.cpp
-  text.cpp video_encoder.cpp)
+  text.cpp video_encoder.cpp yuv.cpp)
 add_library(hopperflow::render_base ALIAS hopperflow_render_base)
 target_link_libraries(hopperflow_render_base
   PUBLIC hopperflow::core fmt::fmt

@@ -34,7 +34,8 @@ out vec4 v_color;
 out vec4 v_aux;
 flat out int v_kind;
 void main() {
-  gl_Position = vec4(pos.x / viewport.x * 2.0 - 1.0, 1.0 - pos.y / viewport.y * 2.0, 0.0, 1.0);
+  // y down from the top, which is framebuffer row 0: read-back needs no flip.
+  gl_Position = vec4(pos.x / viewport.x * 2.0 - 1.0, pos.y / viewport.y * 2.0 - 1.0, 0.0, 1.0);
   v_color = color;
   v_aux = aux;
   v_kind = int(kind + 0.5);
@@ -158,8 +159,12 @@ struct Canvas::Impl {
       flush_draws();  // glyphs drawn so far used the old upload; keep them
       glBindTexture(GL_TEXTURE_2D, ft.id);
       glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-      glTexImage2D(GL_TEXTURE_2D, 0, GL_R8, font.atlas_width(), font.atlas_height(), 0, GL_RED, GL_UNSIGNED_BYTE,
-                   font.atlas().data());
+      if (ft.height == font.atlas_height())  // new glyphs in the same atlas: no reallocation
+        glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, font.atlas_width(), font.atlas_height(), GL_RED, GL_UNSIGNED_BYTE,
+                        font.atlas().data());
+      else
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_R8, font.atlas_width(), font.atlas_height(), 0, GL_RED, GL_UNSIGNED_BYTE,
+                     font.atlas().data());
       glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
       glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
       glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
@@ -366,7 +371,7 @@ void Canvas::clip(Vec2 p0, Vec2 p1) {
   const int y0 = static_cast<int>(std::floor(std::min(p0.y, p1.y))), y1 = static_cast<int>(std::ceil(std::max(p0.y, p1.y)));
   impl_->gl->bind_draw_framebuffer();
   glEnable(GL_SCISSOR_TEST);
-  glScissor(x0, impl_->gl->height() - y1, x1 - x0, y1 - y0);  // GL rows count from the bottom
+  glScissor(x0, y0, x1 - x0, y1 - y0);  // framebuffer row 0 is the top (see kVertex)
 }
 
 void Canvas::unclip() {

@@ -28,7 +28,7 @@ struct GlContext::Impl {
   OSMesaContext ctx = nullptr;
   EGLDisplay egl_display = EGL_NO_DISPLAY;
   EGLContext egl_context = EGL_NO_CONTEXT;
-  std::vector<std::uint8_t> buffer;  // OSMesa's colour buffer; read-back staging (bottom-up rows)
+  std::vector<std::uint8_t> buffer;  // OSMesa's window colour buffer (drawing goes to the FBOs)
   GLuint msaa_fbo = 0, msaa_color = 0;  // multisampled target (samples > 1)
   GLuint fbo = 0, color = 0;            // single-sample target, read back by read_pixels
   std::string renderer, version;
@@ -212,11 +212,8 @@ void GlContext::read_pixels(Image& into) {
   }
   glBindFramebuffer(GL_FRAMEBUFFER, m.fbo);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glReadPixels(0, 0, m.width, m.height, GL_RGBA, GL_UNSIGNED_BYTE, m.buffer.data());
   if (into.width != m.width || into.height != m.height) into = Image(m.width, m.height);
-  const std::size_t row = static_cast<std::size_t>(m.width) * 4;
-  for (int y = 0; y < m.height; ++y)  // GL rows are bottom-up
-    std::memcpy(&into.pixels[static_cast<std::size_t>(y) * row], &m.buffer[static_cast<std::size_t>(m.height - 1 - y) * row], row);
+  glReadPixels(0, 0, m.width, m.height, GL_RGBA, GL_UNSIGNED_BYTE, into.pixels.data());
   bind_draw_framebuffer();
 }
 

@@ -5,7 +5,9 @@
 // object, so both backends behave the same. It refuses any renderer but llvmpipe (softpipe is ~70x
 // slower) unless HOPPER_ALLOW_SOFTPIPE=1, and sets GALLIUM_DRIVER=llvmpipe if
 // the environment does not choose. With samples > 1 drawing goes to a
-// multisampled framebuffer that read_pixels() resolves.
+// multisampled framebuffer that read_pixels() resolves. read_pixels() copies
+// framebuffer row k to image row k: drawing code puts the picture's top at
+// framebuffer row 0 (Canvas maps y down), so no row flip is needed.
 //
 //   render::GlContext gl(1920, 1080, {.samples = 4});
 //   render::Canvas canvas(gl);            // render/draw.h

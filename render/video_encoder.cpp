@@ -4,13 +4,13 @@ extern "C" {
 #include <libavcodec/avcodec.h>
 #include <libavformat/avformat.h>
 #include <libavutil/opt.h>
-#include <libswscale/swscale.h>
 }
 
 #include <algorithm>
 #include <fmt/core.h>
 
 #include "core/error.h"
+#include "render/yuv.h"
 
 namespace hopperflow::render {
 
@@ -42,17 +42,6 @@ struct VideoEncoder::Impl {
   AVStream* stream = nullptr;
   AVFrame* frame = nullptr;
   AVPacket* packet = nullptr;
-  SwsContext* sws = nullptr;  // RGBA (full range) -> YUV 4:2:0 BT.709 limited range, the stream's tags
-
-  void open_converter() {
-    sws = sws_getContext(opt.width, opt.height, AV_PIX_FMT_RGBA, opt.width, opt.height, AV_PIX_FMT_YUV420P,
-                         SWS_BILINEAR, nullptr, nullptr, nullptr);
-    if (!sws) fail("libswscale cannot convert RGBA to yuv420p at this size");
-    const int* bt709 = sws_getCoefficients(SWS_CS_ITU709);
-    // src range 1 = full (PNG-like RGBA), dst range 0 = limited (tv), no brightness/contrast change.
-    if (sws_setColorspaceDetails(sws, bt709, 1, bt709, 0, 0, 1 << 16, 1 << 16) < 0)
-      fail("libswscale refused the BT.709 colour details");
-  }
 
   [[noreturn]] void fail(const std::string& what, int code = 0) const {
     throw Error(code ? fmt::format("{}: {}: {}", path.string(), what, av_error(code))
@@ -79,6 +68,7 @@ struct VideoEncoder::Impl {
     codec->color_trc = AVCOL_TRC_BT709;
     codec->colorspace = AVCOL_SPC_BT709;
     codec->color_range = AVCOL_RANGE_MPEG;
+    codec->chroma_sample_location = AVCHROMA_LOC_LEFT;  // as rgba_to_yuv420 filters
     codec->thread_count = opt.threads;
     if (fmt->oformat->flags & AVFMT_GLOBALHEADER) codec->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
     AVDictionary* copts = nullptr;
@@ -133,8 +123,6 @@ struct VideoEncoder::Impl {
   }
 
   void close_ffmpeg() {
-    sws_freeContext(sws);
-    sws = nullptr;
     av_frame_free(&frame);
     av_packet_free(&packet);
     avcodec_free_context(&codec);
@@ -164,7 +152,6 @@ VideoEncoder::VideoEncoder(const std::filesystem::path& path, VideoOptions optio
       if (!std::filesystem::create_directory(m.tmp, ec)) m.fail(fmt::format("cannot create directory '{}'", m.tmp.string()));
     } else {
       m.open_ffmpeg(metadata);
-      m.open_converter();
     }
   } catch (...) {
     m.close_ffmpeg();
@@ -197,9 +184,9 @@ void VideoEncoder::add_frame(const Image& image) {
   }
   int rc = av_frame_make_writable(m.frame);
   if (rc < 0) m.fail("frame buffer not writable", rc);
-  const std::uint8_t* src[1] = {image.pixels.data()};
-  const int src_stride[1] = {4 * image.width};
-  sws_scale(m.sws, src, src_stride, 0, image.height, m.frame->data, m.frame->linesize);
+  rgba_to_yuv420(image.pixels.data(), 4 * static_cast<std::ptrdiff_t>(image.width), image.width, image.height,
+                 {m.frame->data[0], m.frame->data[1], m.frame->data[2]},
+                 {m.frame->linesize[0], m.frame->linesize[1], m.frame->linesize[2]});
   m.frame->pts = m.frames++;
   rc = avcodec_send_frame(m.codec, m.frame);
   if (rc < 0) m.fail("encoder refused a frame", rc);

@@ -1,7 +1,7 @@
 #pragma once
 // VideoEncoder — writes RGBA frames as a movie with libavcodec/libavformat (no
 // external ffmpeg process; RGBA -> BT.709 limited-range YUV 4:2:0 by
-// libswscale, matching the stream's tags):
+// rgba_to_yuv420 (render/yuv.h), matching the stream's tags):
 //   h264  libx264, yuv420p, tagged BT.709 (primaries, transfer, matrix, limited
 //         range on the codec and the stream), MP4 with movflags=+faststart
 //   mpeg4 MPEG-4 part 2, yuv420p, same tags and container
@@ -44,7 +44,7 @@ struct VideoOptions {
   int fps = 25;
   Codec codec = Codec::H264;
   int crf = 20;                      // h264 constant rate factor (0..51, lower = better); mpeg4: q = crf/6 (2..31)
-  std::string preset = "superfast";  // x264 preset (docs/movies-and-figures.md compares them)
+  std::string preset = "ultrafast";  // x264 preset (docs/movies-and-figures.md, Speed, compares them)
   int threads = 0;                   // encoder threads (0 = codec default)
 };
 

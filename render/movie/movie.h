@@ -62,7 +62,7 @@ struct MovieOptions {
   bool panel_table = true;                         // write <output>.panels.csv/.json beside the movie
   Codec codec = Codec::H264;
   int crf = 20;
-  std::string preset = "superfast";
+  std::string preset = "ultrafast";  // x264 preset: the fastest (docs/movies-and-figures.md, Speed)
   int threads = 0;                                 // x264 threads (0 = auto)
   int samples = 1;                                 // MSAA samples (1: shader AA only)
 };
