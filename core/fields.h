@@ -2,7 +2,8 @@
 // The box fields of a Frame (core/frame.h BoxFields), one entry each: the name
 // stored under /observables/field_<name>, a label and unit as rich text
 // (render/plot/rich_text.h markup: "σ_{xy}", "√(gd)"), whether the field
-// can take both signs, and how a time mean of it is taken. io, analysis,
+// can take both signs and whether it changes sign under the hopper's mirror
+// x -> W - x, and how a time mean of it is taken. io, analysis,
 // render and every error message that lists fields read them from here.
 //
 //   const FieldInfo& f = field_info("syy");          // throws, listing the names
@@ -33,21 +34,22 @@ struct FieldInfo {
   std::string_view unit;         // rich text unit in the paper's units ("" = dimensionless or a count)
   std::string_view description;  // a few words for help and error texts
   bool can_be_negative;          // both signs occur (velocities, shear stress)
+  bool mirror_odd;               // odd under x -> W - x (v_x, σ_xy, σ_yx): a map of a hopper's mean takes both signs
   FieldMean mean;
 };
 
 // Units: lengths in small-disk diameters d, times in √(d/g), so velocities in
 // √(gd) and the collisional stress in m g / d (compressive > 0).
 inline constexpr FieldInfo kFields[] = {
-    {FieldId::count, "count", "N", "", "disks in the box", false, FieldMean::per_window},
-    {FieldId::vx, "vx", "v_x", "√(gd)", "horizontal velocity", true, FieldMean::per_disk},
-    {FieldId::vy, "vy", "v_y", "√(gd)", "vertical velocity", true, FieldMean::per_disk},
-    {FieldId::phi, "phi", "φ", "", "area fraction", false, FieldMean::per_window},
-    {FieldId::sxx, "sxx", "σ_{xx}", "mg/d", "collisional normal stress xx", false, FieldMean::per_window},
-    {FieldId::sxy, "sxy", "σ_{xy}", "mg/d", "collisional shear stress xy", true, FieldMean::per_window},
-    {FieldId::syx, "syx", "σ_{yx}", "mg/d", "collisional shear stress yx", true, FieldMean::per_window},
-    {FieldId::syy, "syy", "σ_{yy}", "mg/d", "collisional normal stress yy", false, FieldMean::per_window},
-    {FieldId::ncoll, "ncoll", "N_{coll}", "", "disk-disk collisions in the window", false, FieldMean::per_window},
+    {FieldId::count, "count", "N", "", "disks in the box", false, false, FieldMean::per_window},
+    {FieldId::vx, "vx", "v_x", "√(gd)", "horizontal velocity", true, true, FieldMean::per_disk},
+    {FieldId::vy, "vy", "v_y", "√(gd)", "vertical velocity", true, false, FieldMean::per_disk},
+    {FieldId::phi, "phi", "φ", "", "area fraction", false, false, FieldMean::per_window},
+    {FieldId::sxx, "sxx", "σ_{xx}", "mg/d", "collisional normal stress xx", false, false, FieldMean::per_window},
+    {FieldId::sxy, "sxy", "σ_{xy}", "mg/d", "collisional shear stress xy", true, true, FieldMean::per_window},
+    {FieldId::syx, "syx", "σ_{yx}", "mg/d", "collisional shear stress yx", true, true, FieldMean::per_window},
+    {FieldId::syy, "syy", "σ_{yy}", "mg/d", "collisional normal stress yy", false, false, FieldMean::per_window},
+    {FieldId::ncoll, "ncoll", "N_{coll}", "", "disk-disk collisions in the window", false, false, FieldMean::per_window},
 };
 inline constexpr std::size_t kFieldCount = std::size(kFields);
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "core/fields.h"
 #include "core/funnel.h"
 #include "render/figures/figure_builders.h"
 #include "render/plot/rich_text.h"
@@ -21,15 +22,8 @@ const RunAnalysis* map_run(const std::vector<FlowGroup>& groups) {
   return nullptr;
 }
 
-struct MapField {
-  const char* field;   // CSV name
-  std::string title;   // symbol above the map
-  std::string label;   // colorbar label with units
-  bool signed_by_symmetry;  // v_x and σ_xy change sign across the hopper
-};
-
-plot::Axes map_panel(const RunAnalysis& run, const std::vector<double>& values, const MapField& f, std::string tag,
-                     bool blank_empty_boxes) {
+// A map of field `f` (core/fields.h: CSV name, symbol, unit, symmetry, how it is averaged).
+plot::Axes map_panel(const RunAnalysis& run, const std::vector<double>& values, const FieldInfo& f, std::string tag) {
   const FieldGrid& g = run.fields.grid;
   plot::Map m;
   m.nx = g.nx;
@@ -38,19 +32,19 @@ plot::Axes map_panel(const RunAnalysis& run, const std::vector<double>& values, 
   m.x1 = g.nx * g.box;
   m.y0 = 0;
   m.y1 = g.ny * g.box;
-  m.field = f.field;
-  m.colorbar_label = f.label;
+  m.field = std::string(f.name);
+  m.colorbar_label = labelled(f);
   m.values = values;
-  if (blank_empty_boxes)  // a mean velocity of no disks is no data
+  if (f.mean == FieldMean::per_disk)  // a mean velocity of no disks is no data
     for (std::size_t i = 0; i < m.values.size() && i < run.fields.count.size(); ++i)
       if (!(run.fields.count[i] > 0)) m.values[i] = analysis::kNaN;
   double lo = INFINITY, hi = -INFINITY;
   for (double v : m.values)
     if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
-  // Diverging (symmetric about 0) for signed fields; sequential when the data keep one sign.
+  // Diverging (symmetric about 0) for fields odd under the mirror; else when the data take both signs.
   double minority = std::min(std::abs(std::min(lo, 0.0)), std::abs(std::max(hi, 0.0)));
   double majority = std::max(std::abs(lo), std::abs(hi));
-  m.diverging = f.signed_by_symmetry || minority > 0.05 * majority;
+  m.diverging = f.mirror_odd || minority > 0.05 * majority;
   m.colormap = "viridis";
   m.levels = 14;
   const auto& reg = run.region;
@@ -65,7 +59,7 @@ plot::Axes map_panel(const RunAnalysis& run, const std::vector<double>& values, 
   ax.x.label = "x  (d)";
   ax.y.label = "y  (d)";
   ax.tag = std::move(tag);
-  ax.title = f.title;
+  ax.title = std::string(f.label);
   ax.map = std::move(m);
   return ax;
 }
@@ -98,8 +92,8 @@ FigurePlan velocity_maps(const std::vector<FlowGroup>& groups) {
   if (!run) return skipped(1, name, caption, "no time-averaged velocity fields in the analysis");
   plot::Figure fig;
   fig.name = name;
-  fig.panels.push_back(map_panel(*run, run->fields.vy, {"vy", "v_y", "v_y  (√(gd))", false}, "(a)", true));
-  fig.panels.push_back(map_panel(*run, run->fields.vx, {"vx", "v_x", "v_x  (√(gd))", true}, "(b)", true));
+  fig.panels.push_back(map_panel(*run, run->fields.vy, field_info(FieldId::vy), "(a)"));
+  fig.panels.push_back(map_panel(*run, run->fields.vx, field_info(FieldId::vx), "(b)"));
   fig.notes = map_notes(*run);
   fig.title = map_title(*run);
   return {1, name, caption, std::move(fig), {}};
@@ -113,9 +107,9 @@ FigurePlan stress_maps(const std::vector<FlowGroup>& groups) {
     return skipped(2, name, caption, "no time-averaged stress fields in the analysis");
   plot::Figure fig;
   fig.name = name;
-  fig.panels.push_back(map_panel(*run, run->fields.sxx, {"sxx", "σ_{xx}", "σ_{xx}  (mg/d)", false}, "(a)", false));
-  fig.panels.push_back(map_panel(*run, run->fields.sxy, {"sxy", "σ_{xy}", "σ_{xy}  (mg/d)", true}, "(b)", false));
-  fig.panels.push_back(map_panel(*run, run->fields.syy, {"syy", "σ_{yy}", "σ_{yy}  (mg/d)", false}, "(c)", false));
+  fig.panels.push_back(map_panel(*run, run->fields.sxx, field_info(FieldId::sxx), "(a)"));
+  fig.panels.push_back(map_panel(*run, run->fields.sxy, field_info(FieldId::sxy), "(b)"));
+  fig.panels.push_back(map_panel(*run, run->fields.syy, field_info(FieldId::syy), "(c)"));
   fig.notes = map_notes(*run);
   fig.title = map_title(*run);
   return {2, name, caption, std::move(fig), {}};
