@@ -7,8 +7,8 @@ PKGS=(g++ cmake ninja-build pkg-config
       libosmesa6-dev libegl-dev libgl-dev mesa-utils
       libavcodec-dev libavformat-dev libswscale-dev libavutil-dev
       libgtest-dev libgmock-dev libbenchmark-dev
-      # clients that read our files in tests: h5py, GSD, ASE, the XDMF library
-      python3-numpy python3-h5py python3-gsd python3-ase libxdmf-dev libxml2-dev libboost-dev
+      # clients that read our files in tests: h5py, GSD, ASE, the XDMF library, ffprobe (movies)
+      python3-numpy python3-h5py python3-gsd python3-ase libxdmf-dev libxml2-dev libboost-dev ffmpeg
       help2man
       libopenmpi-dev openmpi-bin)   # optional (MPI sweeps); the build works without
 missing=()

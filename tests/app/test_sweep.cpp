@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -122,8 +123,6 @@ TEST_F(Sweep, TasksThenMergeGiveTheSequentialTables) {
   EXPECT_NE(prov.find(run.creator().commit), std::string::npos) << prov;
 }
 
-// --movies after the merge: a movie per finished run and the comparison movie,
-// each an MP4 (an ftyp box first); a sweep without --movies makes none.
 // A run killed in the middle of a checkpoint write (SIGKILL, as at a node
 // loss) is continued from its last checkpoint by the next --task of its item,
 // and the sweep ends with the sequential sweep's tables.
@@ -156,6 +155,11 @@ TEST_F(Sweep, AKilledRunIsContinuedFromItsCheckpoint) {
   expect_same_tables(seq, dist);
 }
 
+// --movies after the merge: a movie per finished run and the comparison movie,
+// read back with ffprobe: H.264 yuv420p at the default 1920x1080 and 25 fps,
+// one frame per 0.1 time units of stored positions (the comparison movie over
+// the span all runs stored), the container's duration = frames / 25; a sweep
+// without --movies makes none.
 TEST_F(Sweep, MoviesAreRenderedAfterTheMerge) {
   const fs::path d = dir_ / "movies";
   const std::string one = fmt::format("--scene {} --openings 3,3.5 --duration 2 --quiet -o {}",
@@ -166,11 +170,46 @@ TEST_F(Sweep, MoviesAreRenderedAfterTheMerge) {
   Result r = hopper(fmt::format("reproduce --merge --movies -o {}", d.string()));
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("movies ok"), std::string::npos) << r.output;
-  for (const char* name : {"A3_seed1.mp4", "A3.5_seed1.mp4", "sweep.mp4"}) {
-    const std::string bytes = read(d / "movies" / name);
-    ASSERT_GT(bytes.size(), 12u) << name;
-    EXPECT_EQ(bytes.substr(4, 4), "ftyp") << name;
+  // Stored-position span of each run, from the run files.
+  double common_first = -1e300, common_last = 1e300;
+  auto frames_of = [](double first, double last) { return static_cast<long>(std::floor((last - first) * 10 + 1e-9)) + 1; };
+  std::vector<std::pair<std::string, long>> expected;
+  for (const char* run : {"A3_seed1", "A3.5_seed1"}) {
+    io::RunReader rr(d / "runs" / fmt::format("{}.h5", run));
+    const auto& traj = rr.trajectory_frames();
+    ASSERT_GE(traj.size(), 2u) << run;
+    const double first = rr.frame_times()[traj.front()], last = rr.frame_times()[traj.back()];
+    common_first = std::max(common_first, first);
+    common_last = std::min(common_last, last);
+    expected.emplace_back(fmt::format("{}.mp4", run), frames_of(first, last));
   }
+  expected.emplace_back("sweep.mp4", frames_of(common_first, common_last));
+  for (const auto& [name, frames] : expected) {
+    const test::Probe p = test::ffprobe((d / "movies" / name).string());
+    ASSERT_TRUE(p.ok) << name << ": " << p.error;
+    EXPECT_EQ(p.codec, "h264") << name;
+    EXPECT_EQ(p.pix_fmt, "yuv420p") << name;
+    EXPECT_EQ(p.width, 1920) << name;
+    EXPECT_EQ(p.height, 1080) << name;
+    EXPECT_DOUBLE_EQ(p.fps, 25.0) << name;
+    EXPECT_EQ(p.frames, frames) << name;
+    EXPECT_NEAR(p.duration, frames / 25.0, 0.5 / 25) << name;
+  }
+  // The comparison movie at another size, frame rate and time range.
+  const double t0 = common_first + 0.3, t1 = common_first + 0.8;
+  const fs::path small = dir_ / "small.mp4";
+  Result c = hopper(fmt::format("render {} {} -o {} --size 640x360 --fps 10 --t0 {} --t1 {} -q",
+                                (d / "runs" / "A3_seed1.h5").string(), (d / "runs" / "A3.5_seed1.h5").string(),
+                                small.string(), t0, t1));
+  ASSERT_EQ(c.status, 0) << c.output;
+  const test::Probe p = test::ffprobe(small.string());
+  ASSERT_TRUE(p.ok) << p.error;
+  EXPECT_EQ(p.codec, "h264");
+  EXPECT_EQ(p.width, 640);
+  EXPECT_EQ(p.height, 360);
+  EXPECT_DOUBLE_EQ(p.fps, 10.0);
+  EXPECT_EQ(p.frames, frames_of(t0, t1));
+  EXPECT_NEAR(p.duration, frames_of(t0, t1) / 10.0, 0.5 / 10);
 }
 
 // A run claimed by a live process elsewhere is not run twice; a claim left by
