@@ -10,6 +10,14 @@
 #include "core/error.h"
 #include "io/run_reader.h"
 
+// A damaged object header can make HDF5 ask for terabytes: malloc then fails
+// (as it does outside ASan) and HDF5 reports an error, which must reach us.
+extern "C" const char* __asan_default_options() { return "allocator_may_return_null=1"; }
+// HDF5 1.10.8 leaks the metadata-cache entry it was loading when that load
+// fails (allocated inside libhdf5 under H5C_protect; libhdf5 has no frame
+// pointers, so the stack ends in the library): not the reader's memory.
+extern "C" const char* __lsan_default_suppressions() { return "leak:libhdf5_serial.so\n"; }
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const std::string path = "/tmp/hopper-fuzz-" + std::to_string(getpid()) + ".h5";
   if (FILE* f = std::fopen(path.c_str(), "wb")) {

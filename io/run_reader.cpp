@@ -43,6 +43,7 @@ class RunReaderImpl {
   Creator creator_;
   FieldGrid grid_;
   std::int64_t frames_ = 0, n_ = 0;
+  std::uintmax_t file_bytes_ = 0;
   int version_ = layout::kFormatVersion;
   std::vector<double> frame_times_, radius_;
   std::vector<int> species_;
@@ -142,7 +143,8 @@ class RunReaderImpl {
     }
     // Only regular files: opening a FIFO or a device would block or read forever.
     if (!fs::is_regular_file(path_, ec)) throw Error(fmt::format("{}: not a regular file", ctx_));
-    if (fs::file_size(path_, ec) == 0)
+    file_bytes_ = fs::file_size(path_, ec);
+    if (file_bytes_ == 0)
       throw Error(fmt::format("{}: empty file{}", ctx_, killed_early_hint()));
     char sig[8] = {};
     std::ifstream(path_, std::ios::binary).read(sig, 8);
@@ -231,6 +233,13 @@ class RunReaderImpl {
       for (std::size_t k = 0; k < dims.size(); ++k) got += fmt::format("{}{}", k ? "][" : "", dims[k]);
       throw Error(fmt::format("{}: {} has shape {}], expected {}", ctx_, path, got, want));
     }
+    // Deflate packs at most ~1032:1: a larger extent is damage, and must not be allocated.
+    Handle type(H5Dget_type(d.get()));
+    double bytes = static_cast<double>(dims[0]) * static_cast<double>(type ? H5Tget_size(type.get()) : 1);
+    for (auto r : row_dims) bytes *= static_cast<double>(r);
+    if (bytes > 1100.0 * static_cast<double>(file_bytes_) + (1 << 20))
+      damaged(path, fmt::format("has {} rows ({:.3g} bytes), more than a file of {} bytes can hold", dims[0], bytes,
+                                file_bytes_));
     datasets_.emplace(path, std::move(d));
     return dims[0];
   }
@@ -311,6 +320,8 @@ class RunReaderImpl {
                                   p.substr(0, p.size() - (p.ends_with("/value") ? 6 : 0)), rows, status_.frames));
       stored = static_cast<hsize_t>(status_.frames);
     }
+    // Rows past the last flush's status are not frames of this file.
+    stored = std::min(stored, static_cast<hsize_t>(status_.frames));
     frames_ = static_cast<std::int64_t>(stored);
     frame_times_ = read_all<double>(times, H5T_NATIVE_DOUBLE, stored);
     for (std::size_t k = 0; k < frame_times_.size(); ++k)

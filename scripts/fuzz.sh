@@ -7,7 +7,10 @@
 set -eu
 cd "$(dirname "$0")/.."
 runs=${RUNS:-100000}
-command -v clang++ >/dev/null || apt-get install -y clang
+# clang and its libFuzzer runtime (Debian: clang, libclang-rt-dev).
+if ! command -v clang++ >/dev/null || ! clang++ -print-file-name=libclang_rt.fuzzer-"$(uname -m)".a | grep -q /; then
+  apt-get install -y clang libclang-rt-dev
+fi
 cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang \
   -DCMAKE_CXX_COMPILER=clang++ -DHOPPER_FUZZ=ON -DHOPPER_FUZZ_RUNS="$runs" \
   -DCMAKE_C_FLAGS="-fsanitize=fuzzer-no-link,address,undefined" \

@@ -478,6 +478,12 @@ TEST_F(RunFileSafety, DamagedFilesAreRefusedNamingTheDataset) {
       {"/particles/hopper/position/step", [](hid_t f) { overwrite<std::int64_t>(f, "/particles/hopper/position/step", H5T_NATIVE_INT64, {1}, 0); }},
       {"/observables/field_vy/value", [=](hid_t f) { overwrite<float>(f, "/observables/field_vy/value", H5T_NATIVE_FLOAT, {3, 2, 1}, fnan); }},
       {"/observables/exits/value", [=](hid_t f) { overwrite<double>(f, "/observables/exits/value", H5T_NATIVE_DOUBLE, {2}, nan); }},
+      {"/observables/exits/value", [](hid_t f) {
+         hid_t d = H5Dopen2(f, "/observables/exits/value", H5P_DEFAULT);
+         const hsize_t rows = hsize_t{1} << 40;  // an extent no file of this size can hold
+         ASSERT_GE(H5Dset_extent(d, &rows), 0);
+         H5Dclose(d);
+       }},
       {"/observables/system_stress/value", [=](hid_t f) { overwrite<double>(f, "/observables/system_stress/value", H5T_NATIVE_DOUBLE, {2, 1, 0}, inf); }},
   };
   for (std::size_t row = 0; row < table.size(); ++row) {
