@@ -528,9 +528,14 @@ Frame RunReader::read_frame(std::int64_t frame) const {
     fields[k]->assign(v.begin(), v.end());
   }
   double values[std::size(layout::kSeriesNames)];
-  for (std::size_t k = 0; k < std::size(layout::kSeriesNames); ++k)
-    impl_->read_rows(impl_->dataset(fmt::format("{}/{}/value", layout::kObservables, layout::kSeriesNames[k])),
-                  H5T_NATIVE_DOUBLE, frame, 1, &values[k]);
+  for (std::size_t k = 0; k < std::size(layout::kSeriesNames); ++k) {
+    const std::string p = fmt::format("{}/{}/value", layout::kObservables, layout::kSeriesNames[k]);
+    impl_->read_rows(impl_->dataset(p), H5T_NATIVE_DOUBLE, frame, 1, &values[k]);
+    // Counts become integers below: a value no count can be must not reach the cast.
+    const bool count = k >= 2;
+    if (!std::isfinite(values[k]) || (count && !(values[k] >= 0 && values[k] < 1.8e19)))
+      impl_->damaged(p, fmt::format("frame {} = {} is not {}", frame, values[k], count ? "a count" : "finite"));
+  }
   Diagnostics& d = f.diag;
   d.kinetic_energy = values[0];
   d.potential_energy = values[1];

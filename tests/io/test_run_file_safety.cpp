@@ -397,8 +397,10 @@ TEST_F(RunFileSafety, ReadingAPartWhileItIsWrittenSucceedsOrSaysWhy) {
     for (int k = 0;; ++k) w.append(synthetic_frame(s, k));
   }
   int read_ok = 0, said_live = 0;
-  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(3);
-  while (std::chrono::steady_clock::now() < end) {
+  // At least 3 s, and until a flushed frame was read (a sanitizer build writes slowly).
+  const auto start = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() < start + std::chrono::seconds(3) ||
+         (read_ok == 0 && std::chrono::steady_clock::now() < start + std::chrono::seconds(120))) {
     std::string err = error_of([&] {
       io::RunReader r(part);
       read_everything(r);
