@@ -47,7 +47,8 @@ one_run() {  # variant-name overrides A S
 }
 
 if [ "$mode" = run ]; then
-  git rev-parse HEAD > "$runs/COMMIT"
+  # The commit the binary was built from (its --version), not this tree's.
+  "$H" --version | sed -n 's/^commit //p' > "$runs/COMMIT"
   export -f one_run; export runs H duration
   for v in "${variants[@]}"; do
     for A in "${openings[@]}"; do for S in "${seeds[@]}"; do
