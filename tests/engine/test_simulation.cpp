@@ -542,17 +542,24 @@ TEST(Simulation, VerticalChannelPeriodicInY) {
   EXPECT_EQ(c.diagnostics().exits, 0u);
 }
 
+// A box of width w and height h whose outlet of width a removes every disk
+// that reaches it (p = 0), re-inserting it by `rule`; no pair output.
+SceneDesc draining_box(SceneDesc s, double w, double h, double a, ReinsertVelocity rule) {
+  s.width = w;
+  s.height = h;
+  s.opening = a;
+  s.reflect_probability = 0.0;
+  s.reinsert_velocity = rule;
+  s.pairs_every = 0;
+  return s;
+}
+
 TEST(Simulation, BlockedReinsertionIsRetriedNeverLost) {
   // A narrow box with a wide outlet: disks re-inserted at rest near the lid
   // block the next insertions for a while, so some disks must wait.
   SceneDesc s = small_disks(90, 10.0, 0.05);
   s.temperature = 0.01;
-  s.width = 8;
-  s.height = 12;
-  s.opening = 5;
-  s.reflect_probability = 0.0;
-  s.reinsert_velocity = ReinsertVelocity::Zero;
-  s.pairs_every = 0;
+  s = draining_box(s, 8, 12, 5, ReinsertVelocity::Zero);
   Simulation sim(s);
   std::uint64_t most_pending = 0, pending_at_start = 0;
   sim.run([&](const Frame& f) {
@@ -575,15 +582,9 @@ TEST(Simulation, BlockedReinsertionIsRetriedNeverLost) {
 TEST(Simulation, ReinsertedDisksEnterUnderTheInsertionLine) {
   // Disks start low and re-enter at rest under y = 10 of a 30-high box: none
   // may ever be seen near the top (at the default line they would enter at 29.5).
-  SceneDesc s = small_disks(30, 20.0, 0.05);
-  s.width = 8;
-  s.height = 30;
+  SceneDesc s = draining_box(small_disks(30, 20.0, 0.05), 8, 30, 4, ReinsertVelocity::Zero);
   s.fill_height = 6;
-  s.opening = 4;
-  s.reflect_probability = 0.0;
-  s.reinsert_velocity = ReinsertVelocity::Zero;
   s.insert_height = 10;
-  s.pairs_every = 0;
   Simulation sim(s);
   double highest = 0;
   sim.run([&](const Frame& f) {
@@ -602,12 +603,7 @@ TEST(Simulation, ColumnReinsertionSamplesTheVelocitiesInTheBox) {
   auto run = [](ReinsertVelocity rule) {
     SceneDesc s = small_disks(90, 10.0, 0.05);
     s.temperature = 0.01;
-    s.width = 10;
-    s.height = 20;
-    s.opening = 5;
-    s.reflect_probability = 0.0;
-    s.reinsert_velocity = rule;
-    s.pairs_every = 0;
+    s = draining_box(s, 10, 20, 5, rule);
     Simulation sim(s);
     double top_vy = 0;  // mean v_y of the disks in the top quarter, over all frames
     int n = 0;
