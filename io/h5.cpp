@@ -261,4 +261,44 @@ void read_rows(hid_t dset, hid_t mem_type, hsize_t first, hsize_t count, void* o
                "cannot read dataset (damaged file?)");
 }
 
+std::string implausible_storage(hid_t dset, std::uintmax_t file_bytes) {
+  Handle dcpl(H5Dget_create_plist(dset));
+  Handle type(H5Dget_type(dset));
+  if (!dcpl || !type) return "has no readable layout or type";
+  const double type_bytes = static_cast<double>(H5Tget_size(type.get()));
+  const H5T_class_t type_class = H5Tget_class(type.get());
+  // HDF5 converts element by element through a buffer of the stored type's size.
+  if ((type_class == H5T_INTEGER || type_class == H5T_FLOAT) && !(type_bytes >= 1 && type_bytes <= 16))
+    return fmt::format("has numbers of {:.0f} bytes each", type_bytes);
+  const double file = static_cast<double>(file_bytes);
+  switch (H5Pget_layout(dcpl.get())) {
+    case H5D_CONTIGUOUS: {
+      const haddr_t offset = H5Dget_offset(dset);  // HADDR_UNDEF: not allocated (nothing to read)
+      if (offset == HADDR_UNDEF) return "";
+      const double stored = static_cast<double>(H5Dget_storage_size(dset));
+      double needed = type_bytes;
+      for (hsize_t n : dataset_dims(dset, "")) needed *= static_cast<double>(n);
+      if (static_cast<double>(offset) + stored > file)
+        return fmt::format("has its {:.3g} bytes of data at offset {}, past the end of the file ({} bytes)", stored,
+                           offset, file_bytes);
+      if (stored != needed)
+        return fmt::format("stores {:.3g} bytes where its shape and type need {:.3g}", stored, needed);
+      return "";
+    }
+    case H5D_CHUNKED: {
+      hsize_t chunk[H5S_MAX_RANK];
+      const int rank = H5Pget_chunk(dcpl.get(), H5S_MAX_RANK, chunk);
+      if (rank <= 0) return "has a chunked layout without chunk dimensions";
+      double bytes = type_bytes;
+      for (int k = 0; k < rank; ++k) bytes *= static_cast<double>(chunk[k]);
+      // Deflate packs at most ~1032:1.
+      if (bytes > 1100.0 * file + (1 << 20))
+        return fmt::format("has chunks of {:.3g} bytes, more than a file of {} bytes can hold", bytes, file_bytes);
+      return "";
+    }
+    default:
+      return "";
+  }
+}
+
 }  // namespace hopperflow::io::h5

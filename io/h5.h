@@ -74,4 +74,10 @@ std::vector<hsize_t> dataset_dims(hid_t dset, const std::string& ctx);
 // Reads rows [first, first+count) of a dataset along its first dimension.
 void read_rows(hid_t dset, hid_t mem_type, hsize_t first, hsize_t count, void* out, const std::string& ctx);
 
+// Why a dataset's storage cannot be in a file of `file_bytes` bytes, or "" if
+// it can: contiguous data past the end of the file, or chunks larger than
+// deflate could unpack from it (a damaged layout message otherwise makes HDF5
+// allocate its claimed size, hundreds of MB, before it fails).
+std::string implausible_storage(hid_t dset, std::uintmax_t file_bytes);
+
 }  // namespace hopperflow::io::h5

@@ -233,6 +233,7 @@ class RunReaderImpl {
       for (std::size_t k = 0; k < dims.size(); ++k) got += fmt::format("{}{}", k ? "][" : "", dims[k]);
       throw Error(fmt::format("{}: {} has shape {}], expected {}", ctx_, path, got, want));
     }
+    if (const auto why = h5::implausible_storage(d.get(), file_bytes_); !why.empty()) damaged(path, why);
     // Deflate packs at most ~1032:1: a larger extent is damage, and must not be allocated.
     Handle type(H5Dget_type(d.get()));
     double bytes = static_cast<double>(dims[0]) * static_cast<double>(type ? H5Tget_size(type.get()) : 1);
@@ -249,6 +250,7 @@ class RunReaderImpl {
     if (!h5::exists(file_.get(), edges)) return;
     Handle d(h5::check(H5Dopen2(file_.get(), edges.c_str(), H5P_DEFAULT), ctx_, fmt::format("cannot open {}", edges)));
     if (h5::dataset_dims(d.get(), ctx_) != std::vector<hsize_t>{2}) damaged(edges, "is not float64[2]");
+    if (const auto why = h5::implausible_storage(d.get(), file_bytes_); !why.empty()) damaged(edges, why);
     double e[2] = {0, 0};
     read_rows(d.get(), H5T_NATIVE_DOUBLE, 0, 2, e);
     for (double v : e)

@@ -1,6 +1,7 @@
 add_executable(test_io test_run_file.cpp test_run_file_safety.cpp)
 target_link_libraries(test_io PRIVATE hopperflow::io hopperflow::scene hdf5::hdf5 fmt::fmt GTest::gtest_main)
 target_include_directories(test_io PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(test_io PRIVATE HOPPER_FUZZ_CORPUS="${PROJECT_SOURCE_DIR}/fuzz/corpus/run")
 gtest_discover_tests(test_io)
 
 # Clients from Debian packages read what hopperflow writes (tests/io/clients/).

@@ -502,4 +502,22 @@ TEST_F(RunFileSafety, DamagedFilesAreRefusedNamingTheDataset) {
   EXPECT_EQ(error_of([&] { read_everything(io::RunReader(good)); }), "(no error)");
 }
 
+// Inputs the run-file fuzzer found (fuzz/corpus/run/regression-*.h5): each is
+// refused naming its dataset, before HDF5 allocates what the damage claims
+// (a float of 2^29 bytes made it take 600 MB for a 130 KB file).
+TEST_F(RunFileSafety, FuzzerFindingsAreRefusedWithoutAllocatingTheirClaims) {
+  const std::vector<std::pair<const char*, const char*>> findings = {
+      {"regression-huge-extent.h5", "damaged: /particles/hopper/radius"},
+      {"regression-huge-header.h5", "not a hopperflow run file"},
+      {"regression-huge-type.h5", "damaged: /particles/hopper/box/edges has numbers of 536870920 bytes each"},
+  };
+  for (const auto& [file, says] : findings) {
+    const std::string err = error_of([&] { read_everything(io::RunReader(fs::path(HOPPER_FUZZ_CORPUS) / file)); });
+    EXPECT_NE(err.find(says), std::string::npos) << file << ": " << err;
+  }
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  EXPECT_LT(u.ru_maxrss / 1024.0, 300.0) << "peak resident MiB";
+}
+
 }  // namespace
