@@ -377,6 +377,14 @@ void write_tables(const SweepAnalysis& sw, const AnalysisOptions& options, const
   if (!js) throw Error(fmt::format("{}: write failed", json_path.string()));
 }
 
+const std::vector<std::string>& table_file_names() {
+  static const std::vector<std::string> names = {
+      "runs.csv", "fields.csv", "autocorrelation.csv", "timescales.csv", "spatial_correlation.csv", "lengths.csv",
+      "momentum_balance.csv", "chains.csv", "chain_sizes.csv", "chain_orientation.csv", "ensembles.csv",
+      "ensemble_scales.csv", "sweep_fits.csv", "power_laws.csv", "summary.json"};
+  return names;
+}
+
 namespace {
 
 std::string pm(const Value& v, int digits = 3) {

@@ -23,6 +23,9 @@ void write_tables(const SweepAnalysis& sweep, const AnalysisOptions& options, co
 nlohmann::json summary_json(const SweepAnalysis& sweep, const AnalysisOptions& options,
                             const std::vector<std::pair<std::string, std::string>>& failed);
 
+// The names of the files write_tables writes into its directory.
+const std::vector<std::string>& table_file_names();
+
 // A few human-readable lines: per run v_flow, flux, τ_0.1, λ; then the sweep fits.
 std::string text_summary(const SweepAnalysis& sweep);
 

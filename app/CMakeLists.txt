@@ -3,7 +3,7 @@
 # executable is main.cpp over it.
 add_library(hopperflow_app STATIC
   cmd_run.cpp cmd_info.cpp cmd_bench.cpp bench_render.cpp cmd_analyze.cpp
-  cmd_render.cpp cmd_figures.cpp cmd_reproduce.cpp cmd_export.cpp)
+  cmd_render.cpp cmd_figures.cpp cmd_reproduce.cpp cmd_export.cpp existing_outputs.cpp)
 add_library(hopperflow::app ALIAS hopperflow_app)
 target_link_libraries(hopperflow_app PUBLIC hopperflow::core CLI11::CLI11
   PRIVATE hopperflow::engine hopperflow::scene hopperflow::io hopperflow::analysis hopperflow::render hopperflow::build_info hopperflow::sweep

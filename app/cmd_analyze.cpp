@@ -13,6 +13,7 @@
 #include "analysis/tables.h"
 #include "app/analysis_cli.h"
 #include "app/commands.h"
+#include "app/existing_outputs.h"
 #include "core/error.h"
 
 namespace hopperflow::app {
@@ -21,13 +22,14 @@ namespace {
 struct AnalyzeArgs {
   std::vector<std::string> files;
   std::string output;
-  bool keep_going = false;
+  bool keep_going = false, force = false;
   bool quiet = false, json = false;
   AnalysisCli analysis;
 };
 
 void run_analyze(AnalyzeArgs& a) {
   const analysis::AnalysisOptions o = a.analysis.resolved();
+  refuse_existing_in(a.output, analysis::table_file_names(), "analysis tables", a.force);
   analysis::BatchResult batch;
   try {
     batch = analysis::analyze_files(a.files, o, a.keep_going, [&](const std::string& line) {
@@ -72,6 +74,7 @@ void add_analyze_command(CLI::App& app) {
                   "(their runs are read back as analysed then)")
       ->required();
   cmd->add_option("-o,--output", args->output, "Output directory for the CSV tables and summary.json")->required();
+  cmd->add_flag("--force", args->force, "Replace the tables of an earlier analysis in the output directory");
   cmd->add_flag("--keep-going", args->keep_going, "Analyse the other files when one fails (exit status 1 still)");
   cmd->add_flag("-q,--quiet", args->quiet, "Print only where the tables went");
   cmd->add_flag("--json", args->json, "Print summary.json (with the output directory and failed files) on stdout");

@@ -12,6 +12,7 @@
 #include "analysis/results.h"
 #include "app/analysis_cli.h"
 #include "app/commands.h"
+#include "app/existing_outputs.h"
 #include "core/error.h"
 #include "render/figures/figures.h"
 
@@ -24,7 +25,7 @@ struct FiguresArgs {
   int width = 1200;
   double scale = 1.0;
   std::string format = "png";
-  bool quiet = false, json = false;
+  bool quiet = false, json = false, force = false;
   AnalysisCli analysis;
 };
 
@@ -39,6 +40,7 @@ void run_figures(FiguresArgs& a) {
 
   // Fail on an unusable output directory before spending time on the analysis.
   std::filesystem::path dir(a.output);
+  refuse_existing_in(dir, {"fig0", "fig1"}, "figures", a.force, true);
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec || !std::filesystem::is_directory(dir))
@@ -104,6 +106,7 @@ void add_figures_command(CLI::App& app) {
                   "png (raster), svg or pdf (vector: text as text, maps' colour bands as embedded images)")
       ->check(CLI::IsMember({"png", "svg", "pdf"}, CLI::ignore_case))
       ->capture_default_str();
+  cmd->add_flag("--force", args->force, "Replace the figures (figNN_*) of an earlier call in the output directory");
   cmd->add_flag("-q,--quiet", args->quiet, "Print only skipped figures and where the figures went");
   cmd->add_flag("--json", args->json, "Print the written and skipped figures as JSON on stdout");
   args->analysis.add_to(cmd);

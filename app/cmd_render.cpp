@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "app/existing_outputs.h"
 #include "core/error.h"
 #include "core/fields.h"
 #include "io/run_reader.h"
@@ -28,7 +29,7 @@ struct RenderArgs {
                             color_scale = "auto", fields = "vy";
   std::vector<std::string> field_ranges;
   std::optional<double> frame, t0, t1, discard;
-  bool quiet = false, chains = false, no_chains = false, no_table = false;
+  bool quiet = false, chains = false, no_chains = false, no_table = false, force = false;
   render::MovieOptions movie;
 };
 
@@ -90,6 +91,16 @@ void run_render(RenderArgs& a) {
   if (!a.frame && ext == ".png")
     throw Error(fmt::format("-o {}: a movie is not a .png; use --frame T for one PNG or --codec png -o DIR for a PNG "
                             "sequence", a.output));
+  if (m.codec == render::Codec::PNG) {
+    refuse_existing_in(a.output, {"frame_"}, "movie frames", a.force, true);
+  } else {
+    std::vector<std::filesystem::path> outputs{a.output};
+    if (!a.frame && m.panel_table) {
+      const auto [csv, json] = render::panel_table_paths(a.output);
+      outputs.insert(outputs.end(), {csv, json});
+    }
+    refuse_existing(outputs, a.force);
+  }
   if (a.runs.size() > 1) {
     if (a.frame) throw Error("--frame renders one run; give one run file");
     std::vector<io::RunReader> readers;
@@ -153,6 +164,7 @@ void add_render_command(CLI::App& app) {
   cmd->add_option("runs", args->runs, "Run file (.h5); several: a comparison movie of them side by side")->required();
   cmd->add_option("-o,--output", args->output, "Output: .mp4 movie, PNG directory (--codec png), or .png with --frame")
       ->required();
+  cmd->add_flag("--force", args->force, "Replace an existing output (movie and its panel table, PNG, or frames)");
   cmd->add_option("--frame", args->frame, "Render only the frame nearest this simulation time, as PNG");
   cmd->add_option("--size", args->size, "Frame size WIDTHxHEIGHT in pixels (rounded up to even)")->capture_default_str();
   cmd->add_option("--fps", m.fps, "Movie frames per second of playback")->capture_default_str();

@@ -154,11 +154,11 @@ int render_movies(const sweep::Plan& plan, const sweep::ExecOptions& e) {
   };
   int rc = 0;
   for (const auto& f : files)
-    rc = std::max(rc, self({"render", f, "-o", (movies / fs::path(f).stem()).string() + ".mp4", "-q"}));
+    rc = std::max(rc, self({"render", f, "-o", (movies / fs::path(f).stem()).string() + ".mp4", "-q", "--force"}));
   if (files.empty()) return rc;
   std::vector<std::string> compare{"render"};
   compare.insert(compare.end(), files.begin(), files.end());
-  compare.insert(compare.end(), {"-o", (movies / "sweep.mp4").string(), "-q"});
+  compare.insert(compare.end(), {"-o", (movies / "sweep.mp4").string(), "-q", "--force"});
   return std::max(rc, self(compare));
 }
 

@@ -22,7 +22,7 @@ for v in column from-top column-geometric; do
   rm -rf "$res/sweep/$v"
   mv "$res/sweep/$v.new" "$res/sweep/$v"
   fig=out/paper-range/figures-$v
-  "$H" figures "${dirs[@]}" -o "$fig" -q
+  "$H" figures "${dirs[@]}" -o "$fig" -q --force
   # The sweep figures (skipped, with the reason printed above, while fewer than two openings are in).
   for f in "$fig"/fig03_*.png "$fig"/fig08_*.png "$fig"/fig10_*.png "$fig"/fig13_*.png; do
     b=$(basename "$f" .png)

@@ -90,8 +90,9 @@ MergeReport merge(const Plan& plan, const ExecOptions& opt) {
     std::vector<std::string> analyze{"analyze"}, figures{"figures"};
     analyze.insert(analyze.end(), files.begin(), files.end());
     figures.insert(figures.end(), files.begin(), files.end());
-    analyze.insert(analyze.end(), {"-o", plan.tables_dir().string()});
-    figures.insert(figures.end(), {"-o", plan.figures_dir().string()});
+    // The sweep's own tables and figures, regenerated from the plan's runs.
+    analyze.insert(analyze.end(), {"-o", plan.tables_dir().string(), "--force"});
+    figures.insert(figures.end(), {"-o", plan.figures_dir().string(), "--force"});
     m.analyze_status = self(analyze);
     if (m.analyze_status != kInterruptedStatus) m.figures_status = self(figures);
   }

@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -13,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "analysis/tables.h"
 #include "io/run_reader.h"
 #include "tests/app/cli_support.h"
 #include "tests/support/temp_dir_test.h"
@@ -245,6 +247,57 @@ TEST_F(Cli, OutputsAreNeverReplacedSilently) {
   io::RunReader done(two);
   EXPECT_TRUE(done.status().complete);
   EXPECT_EQ(done.frame_count(), 400);
+}
+
+// Tables, figures, movies and snapshots of an earlier call are not replaced
+// without --force: the refusal names the file and leaves it as it was.
+TEST_F(Cli, DerivedOutputsAreNeverReplacedSilently) {
+  fs::path scene = write_scene("tiny.toml", tiny_scene(3.0));
+  fs::path run = dir_ / "run.h5";
+  ASSERT_EQ(sh(fmt::format("run {} -o {} -q", scene.string(), run.string())).status, 0);
+  auto text = [](const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), {});
+  };
+  struct Case {
+    std::string command;  // writes `kept` on its first call
+    fs::path kept;
+  };
+  const std::vector<Case> cases = {
+      {fmt::format("analyze {} -o {} -q", run.string(), (dir_ / "tables").string()), dir_ / "tables" / "summary.json"},
+      {fmt::format("figures {} -o {} -q", run.string(), (dir_ / "figs").string()),
+       dir_ / "figs" / "fig01_velocity_maps.csv"},
+      {fmt::format("render {} -o {} --size 320x240 --t1 0.5 -q", run.string(), (dir_ / "m.mp4").string()),
+       dir_ / "m.panels.json"},
+      {fmt::format("render {} --frame 1 -o {} --size 320x240 -q", run.string(), (dir_ / "s.png").string()),
+       dir_ / "s.png"},
+      {fmt::format("render {} --codec png -o {} --size 320x240 --t1 0.2 -q", run.string(), (dir_ / "frames").string()),
+       dir_ / "frames" / "frame_000000.png"},
+  };
+  for (const auto& c : cases) {
+    Result first = sh(c.command);
+    ASSERT_EQ(first.status, 0) << c.command << "\n" << first.output;
+    ASSERT_TRUE(fs::exists(c.kept)) << c.command;
+    std::ofstream(c.kept, std::ios::trunc) << "an earlier result";
+    Result again = sh(c.command);
+    EXPECT_EQ(again.status, 1) << c.command << "\n" << again.output;
+    EXPECT_NE(again.output.find("--force"), std::string::npos) << again.output;
+    EXPECT_EQ(text(c.kept), "an earlier result") << c.command;
+    Result forced = sh(c.command + " --force");
+    EXPECT_EQ(forced.status, 0) << c.command << "\n" << forced.output;
+    EXPECT_NE(text(c.kept), "an earlier result") << c.command;
+  }
+  // The names analyze checks are the names it writes.
+  std::vector<std::string> written, names = analysis::table_file_names();
+  for (const auto& e : fs::directory_iterator(dir_ / "tables")) written.push_back(e.path().filename().string());
+  std::sort(written.begin(), written.end());
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(written, names);
+  // The movie's panel table alone (the movie deleted) is refused as well.
+  fs::remove(dir_ / "m.mp4");
+  Result r = sh(cases[2].command);
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("m.panels.csv: exists"), std::string::npos) << r.output;
 }
 
 // A full file system (a file-size limit, ulimit -f): the run stops with a
