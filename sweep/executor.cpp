@@ -61,6 +61,7 @@ bool ItemRun::start(const Plan& plan, std::size_t i, const ExecOptions& opt, std
   if (opt.log) opt.log(fmt::format("{}", shell_command("hopper", args)));
   start_ = now_seconds();
   pid_ = start_process(opt.executable, args);
+  claim->set_runner(pid_);
   index_ = i;
   claim_.emplace(std::move(*claim));
   return true;

@@ -233,6 +233,36 @@ TEST_F(Sweep, ClaimedRunsAreLeftAloneAndStaleClaimsTakenOver) {
   EXPECT_FALSE(fs::exists(d / "runs" / "A3_seed2.h5.claim"));  // released when done
 }
 
+// A claim whose executor has died stays held while the run it started still
+// lives (stopping after the SIGTERM of its executor's death, it writes its
+// last frame), and is taken over once that run has ended, also when it is a
+// zombie no one reaps.
+TEST_F(Sweep, AClaimIsHeldUntilTheDeadExecutorsRunHasEnded) {
+  const fs::path d = dir_ / "claims";
+  ASSERT_EQ(hopper(fmt::format("reproduce {} --plan -o {}", spec(), d.string())).status, 0);
+  fs::create_directories(d / "runs");
+  char host[256] = {};
+  gethostname(host, sizeof host - 1);
+  // Executor pid beyond pid_max (dead); the run is this test process (alive).
+  std::ofstream(d / "runs" / "A3_seed1.h5.claim") << host << " 99999999 1700000000 " << getpid() << "\n";
+  Result held = hopper(fmt::format("reproduce --task 0 -o {}", d.string()));
+  EXPECT_NE(held.status, 0);
+  EXPECT_NE(held.output.find(fmt::format("its run pid {} is still stopping", getpid())), std::string::npos)
+      << held.output;
+  EXPECT_FALSE(fs::exists(d / "runs" / "A3_seed1.h5"));
+  const pid_t zombie = fork();
+  ASSERT_GE(zombie, 0);
+  if (zombie == 0) _exit(0);
+  siginfo_t exited{};
+  ASSERT_EQ(waitid(P_PID, zombie, &exited, WEXITED | WNOWAIT), 0);  // it has exited, not been reaped: a zombie
+  std::ofstream(d / "runs" / "A3_seed1.h5.claim") << host << " 99999999 1700000000 " << zombie << "\n";
+  Result taken = hopper(fmt::format("reproduce --task 0 -o {}", d.string()));
+  waitpid(zombie, nullptr, 0);
+  ASSERT_EQ(taken.status, 0) << taken.output;
+  EXPECT_TRUE(io::RunReader(d / "runs" / "A3_seed1.h5").status().complete);
+  EXPECT_FALSE(fs::exists(d / "runs" / "A3_seed1.h5.claim"));
+}
+
 #ifdef HOPPER_MPIEXEC
 // mpirun hands the runs out from rank 0 and merges once: the sequential tables.
 TEST_F(Sweep, MpirunGivesTheSequentialTables) {
