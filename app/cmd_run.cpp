@@ -15,6 +15,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <optional>
 
@@ -200,6 +201,13 @@ Continuation load_continuation(const fs::path& part) {
   return c;
 }
 
+// Test hook: HOPPERFLOW_TEST_KILL_PARENT_AFTER_CHECKPOINT=K makes the run SIGKILL its parent (the
+// sweep's executor, e.g. an MPI rank) right after its K-th checkpoint, as a lost rank would die.
+void kill_parent_if_asked(std::int64_t checkpoints) {
+  const char* k = std::getenv("HOPPERFLOW_TEST_KILL_PARENT_AFTER_CHECKPOINT");
+  if (k && checkpoints == std::atoll(k)) kill(getppid(), SIGKILL);
+}
+
 // Simulates `sim` to the end of its scene, appending to `writer` and taking
 // checkpoints; closes the file as complete or incomplete and reports.
 // `before`: what a continued run did before its checkpoint (zero for a new run).
@@ -233,6 +241,7 @@ void simulate(const RunOptions& opt, const SceneDesc& scene, const std::string& 
     c.watch = jam.state();
     io::write_checkpoint(ckpt, c);
     ++checkpoints;
+    kill_parent_if_asked(checkpoints);
     checkpoint_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
   });
   {

@@ -3,9 +3,12 @@
 // sequential sweep, through the built binary.
 #include <fmt/core.h>
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -264,6 +267,38 @@ TEST_F(Sweep, AClaimIsHeldUntilTheDeadExecutorsRunHasEnded) {
 }
 
 #ifdef HOPPER_MPIEXEC
+// The processes whose command line mentions `text` (a sweep's unique directory): its ranks and runs.
+std::vector<pid_t> processes_mentioning(const std::string& text) {
+  std::vector<pid_t> found;
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    const std::string name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::string cmdline = read(e.path() / "cmdline");  // empty for a zombie
+    std::replace(cmdline.begin(), cmdline.end(), '\0', ' ');
+    const pid_t pid = std::stoi(name);
+    if (pid != getpid() && cmdline.find(text) != std::string::npos) found.push_back(pid);
+  }
+  return found;
+}
+
+// True once no process mentions `text` any more, false after `seconds`.
+bool wait_until_none_mention(const std::string& text, double seconds) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (!processes_mentioning(text).empty()) {
+    if (std::chrono::steady_clock::now() > until) return false;
+    usleep(50000);
+  }
+  return true;
+}
+
+// SIGKILLs, when the test ends however it ends, every process still working on the sweep in `dir`.
+struct KillLeftovers {
+  std::string dir;
+  ~KillLeftovers() {
+    for (pid_t pid : processes_mentioning(dir)) kill(pid, SIGKILL);
+  }
+};
+
 // mpirun hands the runs out from rank 0 and merges once: the sequential tables.
 TEST_F(Sweep, MpirunGivesTheSequentialTables) {
   const fs::path seq = dir_ / "seq", mpi = dir_ / "mpi";
@@ -274,6 +309,60 @@ TEST_F(Sweep, MpirunGivesTheSequentialTables) {
   EXPECT_NE(m.output.find("on 3 ranks"), std::string::npos) << m.output;
   expect_same_tables(seq, mpi);
   EXPECT_EQ(read(mpi / "report.md").find("missing |"), std::string::npos);
+}
+
+// A worker rank SIGKILLed while it runs an item (right after the item's first
+// checkpoint) makes mpirun end the job; every run that was going keeps its
+// .part, the dead rank's claim stays behind. The same command again takes the
+// stale claim over, continues the partial runs and gives the sequential tables;
+// so does the plain sequential `hopper reproduce` after the same loss.
+TEST_F(Sweep, AKilledRankLeavesASweepTheRepeatedCommandCompletes) {
+  std::string text = test::tiny_scene(5);
+  text.replace(text.find("[run]"), 5, "[run]\ncheckpoint_every = 0.25");
+  std::ofstream(dir_ / "ckpt.toml") << text;
+  const std::string sweep_spec =
+      fmt::format("--scene {} --openings 3,3.5 --seeds 1,2 --duration 2", (dir_ / "ckpt.toml").string());
+  const fs::path seq = dir_ / "seq";
+  ASSERT_EQ(hopper(fmt::format("reproduce {} --quiet --jobs 1 -o {}", sweep_spec, seq.string())).status, 0);
+  // `timeout` bounds a hung job; mpirun passes its SIGTERM on to the ranks.
+  auto mpirun = [&](const fs::path& d, const std::string& rank2_env) {
+    const std::string args = fmt::format("{} reproduce {} --quiet -o {}", HOPPER_EXE, sweep_spec, d.string());
+    return shell(fmt::format("timeout -k 10 120 {} --oversubscribe --allow-run-as-root -n 2 {} : -n 1 env {} {}",
+                             HOPPER_MPIEXEC, args, rank2_env, args));
+  };
+  for (const bool sequential_repeat : {false, true}) {
+    SCOPED_TRACE(sequential_repeat ? "repeated without MPI" : "repeated with mpirun");
+    const fs::path d = dir_ / (sequential_repeat ? "seq-repeat" : "mpi-repeat");
+    KillLeftovers leftovers{d.string()};
+    Result killed = mpirun(d, "HOPPERFLOW_TEST_KILL_PARENT_AFTER_CHECKPOINT=1");
+    EXPECT_NE(killed.status, 0) << killed.output;
+    EXPECT_NE(killed.output.find("rank 2"), std::string::npos) << killed.output;  // mpirun names the lost rank
+    EXPECT_NE(killed.output.find("signal 9"), std::string::npos) << killed.output;
+    // The runs orphaned by the killed ranks stop at their next frame (SIGTERM from the rank's death).
+    ASSERT_TRUE(wait_until_none_mention(d.string(), 20)) << "processes of the killed sweep are still running";
+    std::size_t claims = 0, checkpointed_parts = 0;
+    for (const auto& e : fs::directory_iterator(d / "runs")) {
+      claims += e.path().extension() == ".claim";
+      checkpointed_parts += e.path().extension() == ".part" && fs::exists(e.path().string() + ".ckpt");
+    }
+    EXPECT_GE(claims, 1u) << "the killed rank's claim";
+    ASSERT_GE(checkpointed_parts, 1u) << "the killed rank's run, stopped after its checkpoint";
+    // Without --quiet and one run at a time the runs say where they continue from.
+    Result again = sequential_repeat ? hopper(fmt::format("reproduce {} --jobs 1 -o {}", sweep_spec, d.string()))
+                                     : mpirun(d, "");
+    ASSERT_EQ(again.status, 0) << again.output;
+    if (sequential_repeat) {
+      EXPECT_NE(again.output.find("from its checkpoint at t = 0.25"), std::string::npos) << again.output;
+    } else {
+      EXPECT_NE(again.output.find("on 3 ranks"), std::string::npos) << again.output;
+    }
+    for (const auto& e : fs::directory_iterator(d / "runs"))
+      EXPECT_EQ(e.path().extension(), ".h5") << e.path() << " left behind";
+    for (const char* run : {"A3_seed1", "A3_seed2", "A3.5_seed1", "A3.5_seed2"})
+      EXPECT_TRUE(io::RunReader(d / "runs" / fmt::format("{}.h5", run)).status().complete) << run;
+    expect_same_tables(seq, d);
+    EXPECT_EQ(read(d / "report.md").find("missing |"), std::string::npos) << read(d / "report.md");
+  }
 }
 #else
 // Started by an MPI launcher, a hopper built without MPI refuses rather than running the sweep once per rank.
