@@ -138,12 +138,16 @@ struct Dashboard::Impl {
     const LiveState* s = f.live;
     const bool ready = s && s->ready;
     const std::string since = fmt::format("t = {:g} – {:.1f}", cfg.discard, s ? s->t_end : cfg.discard);
+    // Before the analysis window opens the correlation panels say when it does.
+    const std::string waiting = cfg.discard < cfg.t_last
+                                    ? fmt::format("accumulates from t = {:g}", cfg.discard)
+                                    : fmt::format("none: the run ends before t = {:g} (--discard)", cfg.discard);
     {  // Spatial correlations along y with the fixed-β fits.
       plot::Figure fig;
       fig.name = "spatial_correlation";
       plot::Axes ax = axes("spatial correlation along y", "Δy  (d)", "C(Δy)", 0, cfg.max_separation, -0.2, 1.05);
       ax.legend = plot::LegendPlace::TopRight;
-      ax.legend_title = ready ? since + fmt::format(", β = {:g}", cfg.beta) : fmt::format("from t = {:g}", cfg.discard);
+      ax.legend_title = ready ? since + fmt::format(", β = {:g}", cfg.beta) : waiting;
       if (ready) {
         int i = 0;
         for (const auto* sc : {&s->vy, &s->syy}) {
@@ -174,7 +178,7 @@ struct Dashboard::Impl {
       fig.name = "sxy_autocorrelation";
       plot::Axes ax = axes("σ_{xy} autocorrelation", "t  (√(d/g))", "C(t)", 0, cfg.max_lag, -0.3, 1.05);
       ax.legend = plot::LegendPlace::TopRight;
-      ax.legend_title = ready ? since : fmt::format("from t = {:g}", cfg.discard);
+      ax.legend_title = ready ? since : waiting;
       if (ready) {
         plot::Series d{.label = "τ_{0.1} = " + value_text(s->sxy.tau_01, ""), .csv_name = "sxy",
                        .x = s->sxy.lag, .y = s->sxy.C, .yerr = {}, .style = plot::line_style(2)};

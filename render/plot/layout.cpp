@@ -103,7 +103,7 @@ void layout_legend(const Axes& ax, const TextMeasure& m, const Sizes& sz, double
   std::vector<int> entries;
   for (std::size_t i = 0; i < ax.series.size(); ++i)
     if (!ax.series[i].label.empty()) entries.push_back(static_cast<int>(i));
-  if (entries.empty()) return;
+  if (entries.empty() && ax.legend_title.empty()) return;  // a title alone says why a panel is empty
   double lf = sz.legend();
   double row = 1.32 * lf, sample_w = 2.3 * sz.F, pad = 0.4 * sz.F;
   double label_w = 0;
