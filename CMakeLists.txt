@@ -11,7 +11,8 @@ endif()
 
 # Determinism: no -ffast-math/-Ofast, no FMA contraction, no -march=native by
 # default. -fno-math-errno lets sqrt inline without changing any result.
-add_compile_options(-Wall -Wextra -fno-math-errno -ffp-contract=off)
+# These are codegen flags that every object must share, so they stay global; warnings are hopperflow::warnings.
+add_compile_options(-fno-math-errno -ffp-contract=off)
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 option(HOPPER_NATIVE "Tune for this CPU (-march=native); results may differ from a generic build" OFF)
 if(HOPPER_NATIVE)
@@ -52,6 +53,12 @@ if(HOPPER_WITH_MPI)
   endif()
 endif()
 message(STATUS "hopperflow: MPI sweep executor ${HOPPER_MPI}")
+
+# hopperflow::warnings — the warnings all hopperflow code is built with: every target links it
+# (PRIVATE; INTERFACE for the header-only core), a warning found is fixed, not silenced.
+add_library(hopperflow_warnings INTERFACE)
+add_library(hopperflow::warnings ALIAS hopperflow_warnings)
+target_compile_options(hopperflow_warnings INTERFACE -Wall -Wextra -Wshadow)
 
 # Layering (enforced by the link graph):
 #   core  <- scene_check       (the bounds of a valid scene; core + fmt only)

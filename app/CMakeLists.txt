@@ -7,10 +7,10 @@ add_library(hopperflow_app STATIC
 add_library(hopperflow::app ALIAS hopperflow_app)
 target_link_libraries(hopperflow_app PUBLIC hopperflow::core CLI11::CLI11
   PRIVATE hopperflow::engine hopperflow::scene hopperflow::io hopperflow::analysis hopperflow::render hopperflow::build_info hopperflow::sweep
-  fmt::fmt nlohmann_json::nlohmann_json Threads::Threads)
+  fmt::fmt nlohmann_json::nlohmann_json Threads::Threads hopperflow::warnings)
 
 add_executable(hopper main.cpp)
-target_link_libraries(hopper PRIVATE hopperflow::app hopperflow::build_info fmt::fmt)
+target_link_libraries(hopper PRIVATE hopperflow::app hopperflow::build_info fmt::fmt hopperflow::warnings)
 
 # hopper.1 from `hopper --help` when help2man is installed (optional: a failure only warns).
 find_program(HELP2MAN_EXECUTABLE help2man)

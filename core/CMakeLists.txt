@@ -4,6 +4,7 @@ add_library(hopperflow_core INTERFACE)
 add_library(hopperflow::core ALIAS hopperflow_core)
 target_include_directories(hopperflow_core INTERFACE ${PROJECT_SOURCE_DIR})
 target_compile_features(hopperflow_core INTERFACE cxx_std_20)
+target_link_libraries(hopperflow_core INTERFACE hopperflow::warnings)
 
 # hopperflow::build_info — the binary's version, git commit (+ dirty flag) and
 # build flags (core/build_info.h). build_info.cpp is regenerated at every build
@@ -23,4 +24,4 @@ add_custom_target(hopperflow_build_info_text
 add_library(hopperflow_build_info STATIC ${build_info_cpp})
 add_library(hopperflow::build_info ALIAS hopperflow_build_info)
 add_dependencies(hopperflow_build_info hopperflow_build_info_text)
-target_link_libraries(hopperflow_build_info PUBLIC hopperflow::core)
+target_link_libraries(hopperflow_build_info PUBLIC hopperflow::core PRIVATE hopperflow::warnings)

@@ -14,7 +14,7 @@ add_library(hopperflow_render_base STATIC
 add_library(hopperflow::render_base ALIAS hopperflow_render_base)
 target_link_libraries(hopperflow_render_base
   PUBLIC hopperflow::core fmt::fmt
-  PRIVATE PkgConfig::OSMESA PkgConfig::FFMPEG PNG::PNG Freetype::Freetype Threads::Threads)
+  PRIVATE PkgConfig::OSMESA PkgConfig::FFMPEG PNG::PNG Freetype::Freetype Threads::Threads hopperflow::warnings)
 if(TARGET PkgConfig::EGL)  # optional second GL backend (EGL surfaceless)
   target_link_libraries(hopperflow_render_base PRIVATE PkgConfig::EGL)
   target_compile_definitions(hopperflow_render_base PRIVATE HOPPER_HAVE_EGL=1)
@@ -27,5 +27,5 @@ add_library(hopperflow_render STATIC
   movie/comparison.cpp movie/dashboard.cpp movie/dashboard_layout.cpp movie/live_analysis.cpp movie/movie.cpp
   movie/movie_data.cpp movie/panel_table.cpp movie/run_colors.cpp)
 target_link_libraries(hopperflow_render PUBLIC hopperflow_render_base hopperflow::io hopperflow::analysis
-  PRIVATE PkgConfig::OSMESA PkgConfig::FFMPEG PNG::PNG Freetype::Freetype PkgConfig::CAIRO)
+  PRIVATE PkgConfig::OSMESA PkgConfig::FFMPEG PNG::PNG Freetype::Freetype PkgConfig::CAIRO hopperflow::warnings)
 add_library(hopperflow::render ALIAS hopperflow_render)

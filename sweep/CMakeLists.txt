@@ -5,7 +5,7 @@ add_library(hopperflow_sweep STATIC
   plan.cpp run_state.cpp claim.cpp process.cpp executor.cpp merge.cpp mpi_launch.cpp)
 add_library(hopperflow::sweep ALIAS hopperflow_sweep)
 target_link_libraries(hopperflow_sweep PUBLIC hopperflow::core hopperflow::io nlohmann_json::nlohmann_json
-  PRIVATE hopperflow::scene fmt::fmt)
+  PRIVATE hopperflow::scene fmt::fmt hopperflow::warnings)
 if(HOPPER_MPI)
   target_sources(hopperflow_sweep PRIVATE mpi_executor.cpp)
   # The C API only (no deprecated C++ bindings, no libmpi_cxx).

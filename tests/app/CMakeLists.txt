@@ -1,6 +1,7 @@
 # End-to-end tests: drive the built `hopper` binary.
 add_executable(test_cli test_cli.cpp)
-target_link_libraries(test_cli PRIVATE hopperflow::io hopperflow::analysis fmt::fmt nlohmann_json::nlohmann_json GTest::gtest_main)
+target_link_libraries(test_cli PRIVATE hopperflow::io hopperflow::analysis fmt::fmt nlohmann_json::nlohmann_json GTest::gtest_main
+  hopperflow::warnings)
 target_compile_definitions(test_cli PRIVATE HOPPER_EXE="$<TARGET_FILE:hopper>" TINY_SCENE="${CMAKE_CURRENT_SOURCE_DIR}/tiny.toml")
 add_dependencies(test_cli hopper)
 gtest_discover_tests(test_cli PROPERTIES TIMEOUT 300)
@@ -14,7 +15,8 @@ add_test(NAME cli_conventions COMMAND ${HOPPERFLOW_PYTHON} ${CMAKE_CURRENT_SOURC
 set_tests_properties(cli_conventions PROPERTIES ENVIRONMENT "HOPPER=$<TARGET_FILE:hopper>" TIMEOUT 300)
 
 add_executable(test_sweep test_sweep.cpp)
-target_link_libraries(test_sweep PRIVATE hopperflow::io fmt::fmt nlohmann_json::nlohmann_json GTest::gtest_main)
+target_link_libraries(test_sweep PRIVATE hopperflow::io fmt::fmt nlohmann_json::nlohmann_json GTest::gtest_main
+  hopperflow::warnings)
 target_compile_definitions(test_sweep PRIVATE HOPPER_EXE="$<TARGET_FILE:hopper>" TINY_SCENE="${CMAKE_CURRENT_SOURCE_DIR}/tiny.toml")
 if(HOPPER_MPI AND MPIEXEC_EXECUTABLE)
   target_compile_definitions(test_sweep PRIVATE HOPPER_MPIEXEC="${MPIEXEC_EXECUTABLE}")

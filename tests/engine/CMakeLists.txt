@@ -3,7 +3,7 @@
 # `ctest -L validate`: kinetic theory and long hopper runs (minutes).
 foreach(name test_predictors test_neighbour_lists test_cell_grid test_simulation test_kinetic_theory test_engine_validate test_watchdog test_checkpoint)
   add_executable(${name} ${name}.cpp)
-  target_link_libraries(${name} PRIVATE hopperflow::engine GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE hopperflow::engine GTest::gtest_main hopperflow::warnings)
 endforeach()
 gtest_discover_tests(test_predictors DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(test_neighbour_lists DISCOVERY_TIMEOUT 60)

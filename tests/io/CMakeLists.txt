@@ -1,5 +1,6 @@
 add_executable(test_io test_run_file.cpp test_run_file_safety.cpp)
-target_link_libraries(test_io PRIVATE hopperflow::io hopperflow::scene hdf5::hdf5 fmt::fmt GTest::gtest_main)
+target_link_libraries(test_io PRIVATE hopperflow::io hopperflow::scene hdf5::hdf5 fmt::fmt GTest::gtest_main
+  hopperflow::warnings)
 target_include_directories(test_io PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(test_io PRIVATE HOPPER_FUZZ_CORPUS="${PROJECT_SOURCE_DIR}/fuzz/corpus/run")
 gtest_discover_tests(test_io)
@@ -19,7 +20,8 @@ set(client_env "HOPPER=$<TARGET_FILE:hopper>")
 if(XDMF_INCLUDE_DIR AND XDMF_LIBRARY AND XDMF_CORE_LIBRARY AND LibXml2_FOUND AND Boost_FOUND)
   add_executable(xdmf_probe clients/xdmf_probe.cpp)
   target_include_directories(xdmf_probe SYSTEM PRIVATE ${XDMF_INCLUDE_DIR} ${LIBXML2_INCLUDE_DIRS} ${Boost_INCLUDE_DIRS})
-  target_link_libraries(xdmf_probe PRIVATE ${XDMF_LIBRARY} ${XDMF_CORE_LIBRARY} hdf5::hdf5)
+  target_link_libraries(xdmf_probe PRIVATE ${XDMF_LIBRARY} ${XDMF_CORE_LIBRARY} hdf5::hdf5
+    hopperflow::warnings)
   set_target_properties(xdmf_probe PROPERTIES BUILD_RPATH "/usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/xdmf/serial")
   list(APPEND client_env "XDMF_PROBE=$<TARGET_FILE:xdmf_probe>")
 else()
