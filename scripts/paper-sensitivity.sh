@@ -5,7 +5,7 @@
 # t in [100, 350] (the flow is steady from t ~ 50: docs/paper-comparison.md).
 # The baseline is the paper-range sweep's own runs, analysed over the same span.
 #
-#   scripts/paper-sensitivity.sh run  RUN_DIR [hopper]   make the missing runs in RUN_DIR (JOBS=2 for two at once)
+#   scripts/paper-sensitivity.sh run  RUN_DIR [hopper]   make the runs neither in RUN_DIR nor analysed (JOBS=2 for two at once)
 #   scripts/paper-sensitivity.sh tables RUN_DIR [hopper] [PAPER_RANGE_DIR]
 #                                                        analyse the finished ones into
 #                                                        docs/results/paper-sensitivity/<variant>/A<A>_s<S>/
@@ -39,6 +39,8 @@ mkdir -p "$runs"
 one_run() {  # variant-name overrides A S
   local name=$1 over=$2 A=$3 S=$4 out="$runs/$1/A$3_s$4.h5"
   [ -e "$out" ] && return 0
+  # Already analysed and committed: the tables stand for the run.
+  [ -e "docs/results/paper-sensitivity/$1/A$3_s$4/ANALYSIS_COMMIT" ] && return 0
   mkdir -p "$runs/$name"
   # shellcheck disable=SC2086
   "$H" run scenes/paper.toml -o "$out" --force --quiet $over --set name="paper-$name" \
