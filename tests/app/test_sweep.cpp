@@ -352,7 +352,8 @@ TEST_F(Sweep, AKilledRankLeavesASweepTheRepeatedCommandCompletes) {
                                      : mpirun(d, "");
     ASSERT_EQ(again.status, 0) << again.output;
     if (sequential_repeat) {
-      EXPECT_NE(again.output.find("from its checkpoint at t = 0.25"), std::string::npos) << again.output;
+      // Which checkpoint depends on how far each run got before the loss (t = 0.25, 0.5, ...).
+      EXPECT_NE(again.output.find("from its checkpoint at t = "), std::string::npos) << again.output;
     } else {
       EXPECT_NE(again.output.find("on 3 ranks"), std::string::npos) << again.output;
     }
