@@ -23,6 +23,7 @@
 #include "app/commands.h"
 #include "app/stop_signals.h"
 #include "core/error.h"
+#include "sweep/claim.h"
 #include "sweep/executor.h"
 #include "sweep/merge.h"
 #include "sweep/mpi_executor.h"
@@ -208,6 +209,7 @@ void reproduce(ReproduceOptions& opt, nlohmann::json* json) {
     if (sweep::finished(sweep::inspect(plan, plan.items[i]).state)) {
       fmt::print(stderr, "hopper reproduce: {} ({}) is finished already\n", plan.items[i].output.string(),
                  plan.items[i].label());
+      sweep::RunClaim::clear_stale(plan.items[i].output);
       return task_json();
     }
     StopSignals signals;
@@ -218,6 +220,12 @@ void reproduce(ReproduceOptions& opt, nlohmann::json* json) {
   }
 
   opt.spec.scene = opt.scene.empty() ? default_scene() : fs::path(opt.scene);
+  if (const int n = sweep::srun_tasks_without_mpi())
+    throw Error(fmt::format(
+        "srun started {} tasks without an MPI plugin (--mpi=none, Slurm's default), so each would run the whole "
+        "sweep: use `srun --mpi=pmix` (what Open MPI needs), or a job array of `hopper reproduce --task I` "
+        "(docs/running-on-a-cluster.md)",
+        n));
   // Under mpirun/srun every rank builds the same plan; only rank 0 writes it
   // (the ranks' run() calls come after MPI_Init, which says which is which).
   const bool mpi = sweep::mpi_launched() && (sweep::mpi_built() || sweep::mpi_launch_size() > 1);
@@ -243,8 +251,10 @@ void reproduce(ReproduceOptions& opt, nlohmann::json* json) {
   std::vector<std::size_t> todo = sweep::pending_items(plan);
   if (root)
     for (const auto& it : plan.items)
-      if (std::find(todo.begin(), todo.end(), it.index) == todo.end())
+      if (std::find(todo.begin(), todo.end(), it.index) == todo.end()) {
         fmt::print(stderr, "hopper reproduce: {} is complete, skipping\n", it.output.string());
+        sweep::RunClaim::clear_stale(it.output);
+      }
   StopSignals signals;
   if (mpi) {
     const sweep::MpiResult r = sweep::run_mpi(plan, todo, e);

@@ -104,6 +104,13 @@ std::optional<RunClaim> RunClaim::take(const fs::path& output, std::string& hold
   return std::nullopt;
 }
 
+void RunClaim::clear_stale(const fs::path& output) {
+  std::error_code ec;
+  if (!fs::exists(marker_of(output), ec)) return;
+  std::string holder;
+  take(output, holder);  // taken over, then released as the temporary ends
+}
+
 void RunClaim::set_runner(long long pid) const {
   // Replaced whole (rename), so a reader sees the old text or the new, never a part.
   const fs::path tmp = marker_.string() + ".new";

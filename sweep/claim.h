@@ -24,6 +24,9 @@ class RunClaim {
   // Records the pid of the process that runs the item (best effort: without it the claim names
   // the executor only).
   void set_runner(long long pid) const;
+  // Removes the claim on a finished `output` that a killed executor left (killed after its run
+  // ended, before it removed the claim), by the rule of a take-over; one that is held is kept.
+  static void clear_stale(const std::filesystem::path& output);
   static std::filesystem::path marker_of(const std::filesystem::path& output) { return output.string() + ".claim"; }
 
  private:

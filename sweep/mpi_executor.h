@@ -21,6 +21,11 @@ bool mpi_built();
 bool mpi_launched();
 // The job's size as the launcher says (1 when not launched by MPI).
 int mpi_launch_size();
+// The number of tasks of the Slurm step this process is one of when srun started it without an MPI
+// plugin (`--mpi=none`, Slurm's own default): SLURM_STEP_NUM_TASKS > 1 and no PMI/PMIx rank. Such
+// tasks cannot talk to each other; each would run the whole sweep. 0 otherwise (also in a batch
+// script, which is one process whatever its --ntasks).
+int srun_tasks_without_mpi();
 
 struct MpiResult {
   ExecReport report;        // on rank 0: of all ranks; elsewhere: of this rank

@@ -24,4 +24,9 @@ int mpi_launch_size() {
   return 1;
 }
 
+int srun_tasks_without_mpi() {
+  const int n = env_int("SLURM_STEP_NUM_TASKS");
+  return n > 1 && !mpi_launched() ? n : 0;
+}
+
 }  // namespace hopperflow::sweep

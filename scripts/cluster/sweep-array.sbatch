@@ -4,7 +4,9 @@
 #   hopper reproduce --plan --openings 4,5,6,7,8 --seeds 1,2,3 -o $SWEEP   # once, on the login node
 #   N=$(python3 -c "import json,sys; print(len(json.load(open(sys.argv[1]))['runs']) - 1)" $SWEEP/plan.json)
 #   jobid=$(sbatch --parsable --array=0-$N --export=ALL,SWEEP=$SWEEP sweep-array.sbatch)
-#   sbatch --dependency=afterany:$jobid --export=ALL,SWEEP=$SWEEP,MERGE=1 sweep-array.sbatch
+#   sbatch --dependency=afterany:$jobid --output=hopper-merge-%j.log --export=ALL,SWEEP=$SWEEP,MERGE=1 sweep-array.sbatch
+#
+# HOPPER=/path/to/hopper (in --export) when hopper is not on the tasks' PATH.
 #
 # A task killed at its time limit leaves its run as OUT.h5.part; submitting the
 # same array again resumes the unfinished runs and skips the finished ones.

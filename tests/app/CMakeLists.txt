@@ -31,6 +31,11 @@ add_test(NAME build_info_sources COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/build_info_
 
 add_test(NAME cluster_recipes COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cluster_recipes.sh $<TARGET_FILE:hopper> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cluster_recipes PROPERTIES TIMEOUT 300)
+# The same sweeps under a real Slurm on this host (`ctest -L validate`); skipped without one.
+if(HOPPER_MPI)
+  add_test(NAME srun_sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/srun_sweep.sh $<TARGET_FILE:hopper> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(srun_sweep PROPERTIES LABELS validate SKIP_RETURN_CODE 77 TIMEOUT 900)
+endif()
 
 # Checkpoint and resume, compared dataset by dataset with h5py (tests/app/test_resume.py).
 add_test(NAME resume COMMAND ${HOPPERFLOW_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_resume.py)

@@ -266,6 +266,49 @@ TEST_F(Sweep, AClaimIsHeldUntilTheDeadExecutorsRunHasEnded) {
   EXPECT_FALSE(fs::exists(d / "runs" / "A3_seed1.h5.claim"));
 }
 
+// A killed executor can leave its claim next to a run that had just ended
+// (a step SIGKILLed as a whole, e.g. by scancel): repeating the sweep, or the
+// item's --task, removes that stale claim; a claim of a live process stays.
+TEST_F(Sweep, AStaleClaimOfAFinishedRunIsRemovedByTheRepeat) {
+  const fs::path d = dir_ / "finished";
+  ASSERT_EQ(hopper(fmt::format("reproduce {} --jobs 1 -o {}", spec(), d.string())).status, 0);
+  char host[256] = {};
+  gethostname(host, sizeof host - 1);
+  // Executor and run pids beyond pid_max (dead), and this test process (alive).
+  std::ofstream(d / "runs" / "A3_seed1.h5.claim") << host << " 99999999 1700000000 99999998\n";
+  std::ofstream(d / "runs" / "A3_seed2.h5.claim") << host << " " << getpid() << " 1700000000\n";
+  std::ofstream(d / "runs" / "A3.5_seed1.h5.claim") << host << " 99999999 1700000000 99999998\n";
+  Result again = hopper(fmt::format("reproduce {} --jobs 1 -o {}", spec(), d.string()));
+  ASSERT_EQ(again.status, 0) << again.output;
+  EXPECT_FALSE(fs::exists(d / "runs" / "A3_seed1.h5.claim"));
+  EXPECT_TRUE(fs::exists(d / "runs" / "A3_seed2.h5.claim"));
+  EXPECT_FALSE(fs::exists(d / "runs" / "A3.5_seed1.h5.claim"));
+  std::ofstream(d / "runs" / "A3.5_seed2.h5.claim") << host << " 99999999 1700000000 99999998\n";
+  Result task = hopper(fmt::format("reproduce --task 3 -o {}", d.string()));
+  ASSERT_EQ(task.status, 0) << task.output;
+  EXPECT_NE(task.output.find("is finished already"), std::string::npos) << task.output;
+  EXPECT_FALSE(fs::exists(d / "runs" / "A3.5_seed2.h5.claim"));
+  EXPECT_TRUE(io::RunReader(d / "runs" / "A3.5_seed2.h5").status().complete);
+}
+
+// srun with several tasks but no MPI plugin (`--mpi=none`, Slurm's default)
+// starts copies that cannot talk to each other: refused before anything is
+// written, naming the remedy. A batch script (SLURM_NTASKS, no step task
+// count) is one process and runs.
+TEST_F(Sweep, SrunTasksWithoutAnMpiPluginAreRefused) {
+  const fs::path d = dir_ / "srun";
+  Result r = shell(fmt::format("env -u PMIX_RANK -u PMI_RANK -u PMI_SIZE -u OMPI_COMM_WORLD_SIZE "
+                               "SLURM_STEP_NUM_TASKS=3 SLURM_NTASKS=3 SLURM_PROCID=1 {} reproduce {} -o {}",
+                               HOPPER_EXE, spec(), d.string()));
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.output.find("srun --mpi=pmix"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(d));
+  Result batch = shell(fmt::format("env -u SLURM_STEP_NUM_TASKS SLURM_NTASKS=3 SLURM_PROCID=0 {} reproduce {} --plan -o {}",
+                                   HOPPER_EXE, spec(), d.string()));
+  ASSERT_EQ(batch.status, 0) << batch.output;
+  EXPECT_TRUE(fs::exists(d / "plan.json"));
+}
+
 #ifdef HOPPER_MPIEXEC
 // The processes whose command line mentions `text` (a sweep's unique directory): its ranks and runs.
 std::vector<pid_t> processes_mentioning(const std::string& text) {
