@@ -113,7 +113,9 @@ class Resume(unittest.TestCase):
         cls.tmp = tempfile.TemporaryDirectory()
         cls.dir = cls.tmp.name
         cls.scenes = {}
-        for name, text, duration in (("hopper", HOPPER_SCENE, 6.0), ("periodic", PERIODIC_SCENE, 4.0)):
+        # Long enough (about 1 s on a free core) that a signal sent up to 0.3 s after the first
+        # checkpoint finds the run still going; shorter runs often ended first on an idle machine.
+        for name, text, duration in (("hopper", HOPPER_SCENE, 15.0), ("periodic", PERIODIC_SCENE, 8.0)):
             scene = os.path.join(cls.dir, f"{name}.toml")
             with open(scene, "w") as f:
                 f.write(text.format(duration=duration))
