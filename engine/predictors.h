@@ -21,7 +21,7 @@ inline constexpr double kNever = std::numeric_limits<double>::infinity();
 // already decreasing, else the time at which it starts decreasing again.
 //
 //   first_downward_crossing(1.0, 0.0, -2.0)   // -> 1.0 (free fall from height 1, g = 2)
-inline double first_downward_crossing(double h0, double v, double a);
+[[gnu::always_inline]] inline double first_downward_crossing(double h0, double v, double a);
 
 // The same without acceleration (a == 0): a straight line, no sqrt.
 //
@@ -48,7 +48,9 @@ inline double interval_exit_time(double lo_gap, double hi_gap, double v) {
   return _mm_cvtsd_f64(_mm_or_pd(_mm_and_pd(moving, t), _mm_andnot_pd(moving, _mm_set_sd(kNever))));
 }
 
-inline double first_downward_crossing(double h0, double v, double a) {
+// always_inline: with the wall predictions in engine/boundary.h as more callers
+// GCC stopped inlining it into the prediction loop (+6 % instructions per collision).
+[[gnu::always_inline]] inline double first_downward_crossing(double h0, double v, double a) {
   if (a == 0.0) return linear_crossing(h0, v);
   if (h0 <= 0.0) {
     // Touching or overlapping by round-off.
