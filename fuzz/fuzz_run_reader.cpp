@@ -17,6 +17,11 @@ extern "C" const char* __asan_default_options() { return "allocator_may_return_n
 // fails (allocated inside libhdf5 under H5C_protect; libhdf5 has no frame
 // pointers, so the stack ends in the library): not the reader's memory.
 extern "C" const char* __lsan_default_suppressions() { return "leak:libhdf5_serial.so\n"; }
+// HDF5 1.10.8 decodes some damaged object headers past the end of its own
+// buffers (an attribute message: HDFGroup/hdf5#5871, CVE-2025-2310; #1368):
+// libhdf5's memory, seen only where it calls memcpy (the library is not
+// instrumented); the reader's own memory stays checked.
+extern "C" const char* __asan_default_suppressions() { return "interceptor_via_lib:libhdf5_serial.so\n"; }
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const std::string path = "/tmp/hopper-fuzz-" + std::to_string(getpid()) + ".h5";
