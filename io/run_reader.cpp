@@ -13,6 +13,7 @@
 
 #include "core/error.h"
 #include "io/h5.h"
+#include "io/hdf5_crash_guard.h"
 #include "io/layout.h"
 #include "io/undo_journal.h"
 #include "scene/scene_parser.h"
@@ -25,6 +26,7 @@ class RunReaderImpl {
  public:
   explicit RunReaderImpl(const fs::path& path) : path_(path), ctx_(path.string()) {
     h5::silence_errors();
+    Hdf5CrashGuard guard(path_);
     try {
       open_file();
       check_format();
@@ -121,6 +123,7 @@ class RunReaderImpl {
   }
 
   void read_rows(hid_t dset, hid_t mem_type, hsize_t first, hsize_t count, void* out) const {
+    Hdf5CrashGuard guard(path_);
     try {
       h5::read_rows(dset, mem_type, first, count, out, ctx_);
     } catch (const Error& e) {

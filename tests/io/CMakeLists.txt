@@ -2,7 +2,8 @@ add_executable(test_io test_run_file.cpp test_run_file_safety.cpp)
 target_link_libraries(test_io PRIVATE hopperflow::io hopperflow::scene hdf5::hdf5 fmt::fmt GTest::gtest_main
   hopperflow::warnings)
 target_include_directories(test_io PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(test_io PRIVATE HOPPER_FUZZ_CORPUS="${PROJECT_SOURCE_DIR}/fuzz/corpus/run")
+target_compile_definitions(test_io PRIVATE HOPPER_FUZZ_CORPUS="${PROJECT_SOURCE_DIR}/fuzz/corpus/run"
+  HOPPER_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
 gtest_discover_tests(test_io)
 
 # Clients from Debian packages read what hopperflow writes (tests/io/clients/).

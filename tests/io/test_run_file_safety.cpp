@@ -520,4 +520,20 @@ TEST_F(RunFileSafety, FuzzerFindingsAreRefusedWithoutAllocatingTheirClaims) {
   EXPECT_LT(u.ru_maxrss / 1024.0, 300.0) << "peak resident MiB";
 }
 
+// A damaged file on which libhdf5 1.10.8 itself crashes (a null read inside
+// H5F__accum_read, found by the run-file fuzzer): the process ends with exit
+// status 1 and a message naming the file, not with "Segmentation fault".
+TEST(RunFileSafetyDeathTest, AFileLibhdf5CrashesOnIsRefusedNamingIt) {
+  const fs::path file = fs::path(HOPPER_TEST_DATA) / "damaged-hdf5-crash.h5";
+  EXPECT_EXIT(io::RunReader r(file), testing::ExitedWithCode(1),
+              "damaged-hdf5-crash.h5: damaged: the HDF5 library crashed reading it");
+  // A crash outside a guarded read is not mistaken for a damaged file.
+  EXPECT_EXIT(
+      {
+        io::RunReader good(fs::path(HOPPER_TEST_DATA) / "layout2.h5");
+        raise(SIGSEGV);
+      },
+      testing::KilledBySignal(SIGSEGV), "");
+}
+
 }  // namespace
