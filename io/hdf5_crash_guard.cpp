@@ -18,7 +18,7 @@ char g_message[4096];
 std::size_t g_message_size = 0;
 std::atomic<long> g_thread{0};  // the guarded thread's id (gettid), 0: none
 thread_local int t_depth = 0;
-struct sigaction g_previous_segv, g_previous_bus;
+struct sigaction g_previous_segv, g_previous_bus, g_previous_fpe;
 
 long this_thread() { return static_cast<long>(syscall(SYS_gettid)); }
 
@@ -28,7 +28,7 @@ void on_crash(int sig, siginfo_t* info, void* context) {
     _exit(1);
   }
   // Not ours: hand the crash to whoever handled it before.
-  const struct sigaction& prev = sig == SIGBUS ? g_previous_bus : g_previous_segv;
+  const struct sigaction& prev = sig == SIGBUS ? g_previous_bus : sig == SIGFPE ? g_previous_fpe : g_previous_segv;
   if (prev.sa_flags & SA_SIGINFO) {
     prev.sa_sigaction(sig, info, context);
   } else if (prev.sa_handler != SIG_DFL && prev.sa_handler != SIG_IGN) {
@@ -48,6 +48,7 @@ void install_once() {
     sigemptyset(&sa.sa_mask);
     sigaction(SIGSEGV, &sa, &g_previous_segv);
     sigaction(SIGBUS, &sa, &g_previous_bus);
+    sigaction(SIGFPE, &sa, &g_previous_fpe);
   });
 }
 

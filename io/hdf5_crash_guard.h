@@ -1,5 +1,5 @@
 #pragma once
-// libhdf5 1.10.8 can crash (SIGSEGV, SIGBUS) on a damaged file before it
+// libhdf5 1.10.8 can crash (SIGSEGV, SIGBUS, SIGFPE) on a damaged file before it
 // reports an error. While a guard is alive on this thread, such a crash ends
 // the process with exit status 1 and a message naming the file, instead of
 // "Segmentation fault"; any other crash goes to the handler installed before

@@ -527,6 +527,9 @@ TEST(RunFileSafetyDeathTest, AFileLibhdf5CrashesOnIsRefusedNamingIt) {
   const fs::path file = fs::path(HOPPER_TEST_DATA) / "damaged-hdf5-crash.h5";
   EXPECT_EXIT(io::RunReader r(file), testing::ExitedWithCode(1),
               "damaged-hdf5-crash.h5: damaged: the HDF5 library crashed reading it");
+  // A chunk dimension of 0: an integer division by zero inside H5D__chunk_set_info (SIGFPE).
+  EXPECT_EXIT(io::RunReader r(fs::path(HOPPER_TEST_DATA) / "damaged-hdf5-fpe.h5"), testing::ExitedWithCode(1),
+              "damaged-hdf5-fpe.h5: damaged: the HDF5 library crashed reading it");
   // A crash outside a guarded read is not mistaken for a damaged file.
   EXPECT_EXIT(
       {
