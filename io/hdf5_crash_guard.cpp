@@ -5,16 +5,14 @@
 #include <sys/syscall.h>
 #include <unistd.h>
 
-#include <algorithm>
 #include <atomic>
-#include <cstring>
 #include <mutex>
 
 namespace hopperflow::io {
 namespace {
 
-// The message is formatted when a guard is made, so the handler only writes.
-char g_message[4096];
+// The guarded thread's message, formatted beforehand, so the handler only writes.
+const char* g_message = nullptr;
 std::size_t g_message_size = 0;
 std::atomic<long> g_thread{0};  // the guarded thread's id (gettid), 0: none
 thread_local int t_depth = 0;
@@ -54,15 +52,18 @@ void install_once() {
 
 }  // namespace
 
-Hdf5CrashGuard::Hdf5CrashGuard(const std::filesystem::path& file) : previous_depth_(t_depth) {
+std::string Hdf5CrashGuard::message_for(const std::filesystem::path& file) {
+  return fmt::format(
+      "hopper: error: {}: damaged: the HDF5 library crashed reading it (a fault inside libhdf5, which some "
+      "damaged files cause); the file is refused\n",
+      file.string());
+}
+
+Hdf5CrashGuard::Hdf5CrashGuard(const std::string& message) : previous_depth_(t_depth) {
   install_once();
   if (t_depth++ == 0) {
-    const std::string m = fmt::format(
-        "hopper: error: {}: damaged: the HDF5 library crashed reading it (a fault inside libhdf5, which some "
-        "damaged files cause); the file is refused\n",
-        file.string());
-    g_message_size = std::min(m.size(), sizeof(g_message));
-    std::memcpy(g_message, m.data(), g_message_size);
+    g_message = message.data();
+    g_message_size = message.size();
     g_thread.store(this_thread());
   }
 }

@@ -5,14 +5,19 @@
 // "Segmentation fault"; any other crash goes to the handler installed before
 // (the default, or a sanitizer's).
 //
-//   { Hdf5CrashGuard guard(path); H5Fopen(...); ... }
+//   const std::string message = Hdf5CrashGuard::message_for(path);  // once per file
+//   { Hdf5CrashGuard guard(message); H5Fopen(...); ... }              // per read
 #include <filesystem>
+#include <string>
 
 namespace hopperflow::io {
 
 class Hdf5CrashGuard {
  public:
-  explicit Hdf5CrashGuard(const std::filesystem::path& file);
+  // What a crash while reading `file` prints; made once, since a guard is made for every read.
+  static std::string message_for(const std::filesystem::path& file);
+  // `message` (from message_for) must outlive the guard.
+  explicit Hdf5CrashGuard(const std::string& message);
   ~Hdf5CrashGuard();
   Hdf5CrashGuard(const Hdf5CrashGuard&) = delete;
   Hdf5CrashGuard& operator=(const Hdf5CrashGuard&) = delete;

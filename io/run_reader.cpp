@@ -24,9 +24,10 @@ using h5::Handle;
 
 class RunReaderImpl {
  public:
-  explicit RunReaderImpl(const fs::path& path) : path_(path), ctx_(path.string()) {
+  explicit RunReaderImpl(const fs::path& path)
+      : path_(path), ctx_(path.string()), crash_message_(Hdf5CrashGuard::message_for(path)) {
     h5::silence_errors();
-    Hdf5CrashGuard guard(path_);
+    Hdf5CrashGuard guard(crash_message_);
     try {
       open_file();
       check_format();
@@ -39,6 +40,7 @@ class RunReaderImpl {
 
   fs::path path_;
   std::string ctx_;
+  std::string crash_message_;  // what a crash inside libhdf5 while reading this file prints
   Handle file_;
   SceneDesc scene_;
   RunStatus status_;
@@ -123,7 +125,7 @@ class RunReaderImpl {
   }
 
   void read_rows(hid_t dset, hid_t mem_type, hsize_t first, hsize_t count, void* out) const {
-    Hdf5CrashGuard guard(path_);
+    Hdf5CrashGuard guard(crash_message_);
     try {
       h5::read_rows(dset, mem_type, first, count, out, ctx_);
     } catch (const Error& e) {
