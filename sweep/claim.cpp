@@ -23,6 +23,11 @@ std::string host_name() {
   return buf;
 }
 
+// A claim's text: "host pid since runner" (runner 0: not recorded yet).
+std::string marker_text(long long since, long long runner) {
+  return fmt::format("{} {} {} {}\n", host_name(), getpid(), since, runner);
+}
+
 // O_EXCL: fails with EEXIST if the marker is there, whoever made it. `since` gets the claim's time.
 bool create_marker(const fs::path& marker, long long& since) {
   const int fd = open(marker.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0644);
@@ -31,7 +36,7 @@ bool create_marker(const fs::path& marker, long long& since) {
     throw Error(fmt::format("{}: cannot claim the run: {}", marker.string(), std::strerror(errno)));
   }
   since = static_cast<long long>(std::time(nullptr));
-  const std::string text = fmt::format("{} {} {}\n", host_name(), getpid(), since);
+  const std::string text = marker_text(since, 0);
   const bool ok = write(fd, text.data(), text.size()) == static_cast<ssize_t>(text.size());
   close(fd);
   if (!ok) {
@@ -116,7 +121,7 @@ void RunClaim::set_runner(long long pid) const {
   const fs::path tmp = marker_.string() + ".new";
   {
     std::ofstream out(tmp);
-    out << fmt::format("{} {} {} {}\n", host_name(), getpid(), since_, pid);
+    out << marker_text(since_, pid);
     if (!out.flush()) return;
   }
   if (rename(tmp.c_str(), marker_.c_str()) != 0) unlink(tmp.c_str());

@@ -1,8 +1,9 @@
 #pragma once
 // RunClaim — the right to run one item, taken atomically: OUT.claim created
 // with O_CREAT | O_EXCL (atomic on local file systems and on NFSv3+ / Lustre),
-// holding "host pid since [runner]". So two executors (two array tasks with
-// one index, an MPI sweep and a stray --task) never write one run file.
+// holding "host pid since runner" (runner 0 until the run starts). So two
+// executors (two array tasks with one index, an MPI sweep and a stray --task)
+// never write one run file.
 // Released (removed) when the claim ends. A claim left by a killed process of
 // this host is taken over once its pid and its run's pid (runner) are both
 // gone: a run whose executor died gets SIGTERM and still writes its last
