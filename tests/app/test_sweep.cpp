@@ -45,6 +45,13 @@ class Sweep : public test::TempDirTest {
   std::string spec() const {
     return fmt::format("--scene {} --openings 3,3.5 --seeds 1,2 --duration 2 --quiet", (dir_ / "tiny.toml").string());
   }
+  // The sweep options of a tiny sweep over `openings` whose runs take a checkpoint every 0.25.
+  std::string checkpointed_spec(const std::string& openings) {
+    std::string text = test::tiny_scene(5);
+    text.replace(text.find("[run]"), 5, "[run]\ncheckpoint_every = 0.25");
+    std::ofstream(dir_ / "ckpt.toml") << text;
+    return fmt::format("--scene {} --openings {} --seeds 1,2 --duration 2", (dir_ / "ckpt.toml").string(), openings);
+  }
   // Every table of `a` equals the one of `b`, the sweep directories' names aside.
   void expect_same_tables(const fs::path& a, const fs::path& b) {
     std::size_t compared = 0;
@@ -130,11 +137,7 @@ TEST_F(Sweep, TasksThenMergeGiveTheSequentialTables) {
 // loss) is continued from its last checkpoint by the next --task of its item,
 // and the sweep ends with the sequential sweep's tables.
 TEST_F(Sweep, AKilledRunIsContinuedFromItsCheckpoint) {
-  std::string text = test::tiny_scene(5);
-  text.replace(text.find("[run]"), 5, "[run]\ncheckpoint_every = 0.25");
-  std::ofstream(dir_ / "ckpt.toml") << text;
-  const std::string sweep_spec =
-      fmt::format("--scene {} --openings 3 --seeds 1,2 --duration 2", (dir_ / "ckpt.toml").string());
+  const std::string sweep_spec = checkpointed_spec("3");
   const fs::path seq = dir_ / "seq", dist = dir_ / "dist";
   ASSERT_EQ(hopper(fmt::format("reproduce {} --quiet --jobs 1 -o {}", sweep_spec, seq.string())).status, 0);
   ASSERT_EQ(hopper(fmt::format("reproduce {} --plan -o {}", sweep_spec, dist.string())).status, 0);
@@ -360,11 +363,7 @@ TEST_F(Sweep, MpirunGivesTheSequentialTables) {
 // stale claim over, continues the partial runs and gives the sequential tables;
 // so does the plain sequential `hopper reproduce` after the same loss.
 TEST_F(Sweep, AKilledRankLeavesASweepTheRepeatedCommandCompletes) {
-  std::string text = test::tiny_scene(5);
-  text.replace(text.find("[run]"), 5, "[run]\ncheckpoint_every = 0.25");
-  std::ofstream(dir_ / "ckpt.toml") << text;
-  const std::string sweep_spec =
-      fmt::format("--scene {} --openings 3,3.5 --seeds 1,2 --duration 2", (dir_ / "ckpt.toml").string());
+  const std::string sweep_spec = checkpointed_spec("3,3.5");
   const fs::path seq = dir_ / "seq";
   ASSERT_EQ(hopper(fmt::format("reproduce {} --quiet --jobs 1 -o {}", sweep_spec, seq.string())).status, 0);
   // `timeout` bounds a hung job; mpirun passes its SIGTERM on to the ranks.
