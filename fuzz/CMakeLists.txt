@@ -15,7 +15,10 @@ target_link_libraries(fuzz_scene_parser PRIVATE hopperflow::scene hopperflow::sc
 target_link_libraries(fuzz_run_reader PRIVATE hopperflow::io)
 add_test(NAME Fuzz.SceneParser COMMAND fuzz_scene_parser -runs=${HOPPER_FUZZ_RUNS} -max_len=4096
          ${CMAKE_CURRENT_BINARY_DIR}/corpus/scene_parser ${CMAKE_CURRENT_SOURCE_DIR}/corpus/scene)
-# fuzz_run_reader.cpp sets its ASan/LSan defaults (HDF5's own allocations).
-add_test(NAME Fuzz.RunReader COMMAND fuzz_run_reader -runs=${HOPPER_FUZZ_RUNS} -max_len=262144 -timeout=10
+# fuzz_run_reader.cpp sets its ASan/LSan defaults (HDF5's own allocations). A
+# fault inside libhdf5 ends the process (the crash guard), so the reader is
+# fuzzed in libFuzzer's fork mode and judged by run_in_forks.sh.
+add_test(NAME Fuzz.RunReader COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/run_in_forks.sh $<TARGET_FILE:fuzz_run_reader>
+         ${HOPPER_FUZZ_RUNS} ${CMAKE_CURRENT_BINARY_DIR}/run_reader-findings -max_len=262144 -timeout=10
          ${CMAKE_CURRENT_BINARY_DIR}/corpus/run_reader ${CMAKE_CURRENT_SOURCE_DIR}/corpus/run)
 set_tests_properties(Fuzz.SceneParser Fuzz.RunReader PROPERTIES LABELS validate TIMEOUT 14400)

@@ -8,6 +8,9 @@
 #include "scene/scene_check.h"
 #include "scene/scene_parser.h"
 
+// Undefined behaviour stops the run with a report, as the address errors do.
+extern "C" const char* __ubsan_default_options() { return "halt_on_error=1:print_stacktrace=1"; }
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
   try {

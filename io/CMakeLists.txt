@@ -3,4 +3,4 @@ add_library(hopperflow_io STATIC h5.cpp hdf5_crash_guard.cpp output_claim.cpp un
   export.cpp export_gsd.cpp export_xyz.cpp export_xdmf.cpp)
 add_library(hopperflow::io ALIAS hopperflow_io)
 target_link_libraries(hopperflow_io PUBLIC hopperflow::core PRIVATE hopperflow::scene hopperflow::build_info hdf5::hdf5 fmt::fmt
-  hopperflow::warnings)
+  hopperflow::warnings ${CMAKE_DL_LIBS})

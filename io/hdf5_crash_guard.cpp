@@ -1,11 +1,17 @@
 #include "io/hdf5_crash_guard.h"
 
+#include <dlfcn.h>
+#include <execinfo.h>
 #include <fmt/core.h>
+#include <link.h>
 #include <signal.h>
 #include <sys/syscall.h>
+#include <ucontext.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <cstdint>
+#include <cstring>
 #include <mutex>
 
 namespace hopperflow::io {
@@ -18,14 +24,96 @@ std::atomic<long> g_thread{0};  // the guarded thread's id (gettid), 0: none
 thread_local int t_depth = 0;
 struct sigaction g_previous_segv, g_previous_bus, g_previous_fpe;
 
-long this_thread() { return static_cast<long>(syscall(SYS_gettid)); }
+// Executable address ranges of libhdf5 and the C library, found once at install.
+struct Range {
+  std::uintptr_t begin = 0, end = 0;
+};
+constexpr int kMaxRanges = 16;
+Range g_hdf5[kMaxRanges], g_libc[kMaxRanges];
+int g_hdf5_count = 0, g_libc_count = 0;
+
+bool in(const Range* ranges, int count, std::uintptr_t address) {
+  for (int i = 0; i < count; ++i)
+    if (address >= ranges[i].begin && address < ranges[i].end) return true;
+  return false;
+}
+
+int collect_ranges(dl_phdr_info* info, std::size_t, void*) {
+  const char* name = info->dlpi_name ? info->dlpi_name : "";
+  const char* base = std::strrchr(name, '/') ? std::strrchr(name, '/') + 1 : name;
+  Range* ranges = nullptr;
+  int* count = nullptr;
+  if (std::strncmp(base, "libhdf5", 7) == 0) {
+    ranges = g_hdf5, count = &g_hdf5_count;
+  } else if (std::strncmp(base, "libc.so", 7) == 0) {
+    ranges = g_libc, count = &g_libc_count;
+  } else {
+    return 0;
+  }
+  for (int i = 0; i < info->dlpi_phnum && *count < kMaxRanges; ++i) {
+    const ElfW(Phdr)& ph = info->dlpi_phdr[i];
+    if (ph.p_type == PT_LOAD && (ph.p_flags & PF_X))
+      ranges[(*count)++] = {info->dlpi_addr + ph.p_vaddr, info->dlpi_addr + ph.p_vaddr + ph.p_memsz};
+  }
+  return 0;
+}
+
+std::uintptr_t faulting_pc(void* context) {
+  const auto* uc = static_cast<const ucontext_t*>(context);
+#if defined(__x86_64__)
+  return static_cast<std::uintptr_t>(uc->uc_mcontext.gregs[REG_RIP]);
+#elif defined(__aarch64__)
+  return static_cast<std::uintptr_t>(uc->uc_mcontext.pc);
+#else
+  (void)uc;
+  return 0;
+#endif
+}
+
+// A sanitizer's interposer of a C library function (memcpy, ...), which lives
+// in the executable: named __interceptor_NAME (or exported as NAME at that address).
+bool is_interposer(std::uintptr_t address) {
+  Dl_info dl{};
+  if (dladdr(reinterpret_cast<void*>(address), &dl) == 0 || dl.dli_sname == nullptr) return false;
+  const char* s = dl.dli_sname;
+  for (const char* prefix : {"__interceptor_", "___interceptor_", "__asan_", "__sanitizer_"})
+    if (std::strncmp(s, prefix, std::strlen(prefix)) == 0) return true;
+  for (const char* prefix : {"__interceptor_", "___interceptor_"}) {
+    char name[256];
+    const std::size_t p = std::strlen(prefix), n = std::strlen(s);
+    if (p + n >= sizeof name) continue;
+    std::memcpy(name, prefix, p);
+    std::memcpy(name + p, s, n + 1);
+    if (dl.dli_saddr != nullptr && dlsym(RTLD_DEFAULT, name) == dl.dli_saddr) return true;
+  }
+  return false;
+}
+
+// Whether the fault happened inside libhdf5: the faulting frame, or the first
+// frame below C library functions (and their interposers) that it called, is
+// in libhdf5. A fault in the project's own code is never blamed on the file.
+bool fault_is_in_libhdf5(void* context) {
+  const std::uintptr_t pc = faulting_pc(context);
+  if (pc == 0 || g_hdf5_count == 0) return false;
+  if (in(g_hdf5, g_hdf5_count, pc)) return true;
+  void* frames[64];
+  const int n = backtrace(frames, 64);
+  int k = 0;
+  while (k < n && reinterpret_cast<std::uintptr_t>(frames[k]) != pc) ++k;
+  for (; k < n; ++k) {
+    const auto address = reinterpret_cast<std::uintptr_t>(frames[k]);
+    if (in(g_hdf5, g_hdf5_count, address)) return true;
+    if (!in(g_libc, g_libc_count, address) && !is_interposer(address)) return false;
+  }
+  return false;
+}
 
 void on_crash(int sig, siginfo_t* info, void* context) {
-  if (g_thread.load() == this_thread()) {
+  if (g_thread.load() == static_cast<long>(syscall(SYS_gettid)) && fault_is_in_libhdf5(context)) {
     [[maybe_unused]] const ssize_t n = write(STDERR_FILENO, g_message, g_message_size);
     _exit(1);
   }
-  // Not ours: hand the crash to whoever handled it before.
+  // Not libhdf5's: hand the crash to whoever handled it before.
   const struct sigaction& prev = sig == SIGBUS ? g_previous_bus : sig == SIGFPE ? g_previous_fpe : g_previous_segv;
   if (prev.sa_flags & SA_SIGINFO) {
     prev.sa_sigaction(sig, info, context);
@@ -40,6 +128,9 @@ void on_crash(int sig, siginfo_t* info, void* context) {
 void install_once() {
   static std::once_flag once;
   std::call_once(once, [] {
+    dl_iterate_phdr(collect_ranges, nullptr);
+    void* warm[1];
+    backtrace(warm, 1);  // loads the unwinder now: the handler must not load libraries
     struct sigaction sa {};
     sa.sa_sigaction = on_crash;
     sa.sa_flags = SA_SIGINFO | SA_NODEFER;
@@ -64,7 +155,7 @@ Hdf5CrashGuard::Hdf5CrashGuard(const std::string& message) : previous_depth_(t_d
   if (t_depth++ == 0) {
     g_message = message.data();
     g_message_size = message.size();
-    g_thread.store(this_thread());
+    g_thread.store(static_cast<long>(syscall(SYS_gettid)));
   }
 }
 

@@ -1,9 +1,11 @@
 #pragma once
 // libhdf5 1.10.8 can crash (SIGSEGV, SIGBUS, SIGFPE) on a damaged file before it
-// reports an error. While a guard is alive on this thread, such a crash ends
-// the process with exit status 1 and a message naming the file, instead of
-// "Segmentation fault"; any other crash goes to the handler installed before
-// (the default, or a sanitizer's).
+// reports an error. While a guard is alive on this thread, a crash inside
+// libhdf5 (the faulting instruction, or the C library function it called, is
+// libhdf5's) ends the process with exit status 1 and a message naming the
+// file, instead of "Segmentation fault". Any other crash, the project's own
+// code included, goes to the handler installed before (the default, or a
+// sanitizer's).
 //
 //   const std::string message = Hdf5CrashGuard::message_for(path);  // once per file
 //   { Hdf5CrashGuard guard(message); H5Fopen(...); ... }              // per read

@@ -1,7 +1,9 @@
 #!/bin/sh
 # Builds the libFuzzer targets (fuzz/) with clang, ASan and UBSan in
 # build-fuzz/ and runs each for RUNS inputs (default 100000) from the seed
-# corpus in fuzz/corpus/.
+# corpus in fuzz/corpus/. The reader runs in libFuzzer's fork mode
+# (fuzz/run_in_forks.sh); its log and findings go to
+# build-fuzz/fuzz/run_reader-findings/.
 #   scripts/fuzz.sh            # 1e5 inputs per target
 #   RUNS=1000000 scripts/fuzz.sh
 set -eu

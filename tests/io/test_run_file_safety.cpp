@@ -25,9 +25,14 @@
 #include <functional>
 #include <limits>
 #include <random>
+#include <stdexcept>
+#include <string>
 #include <thread>
+#include <utility>
+#include <vector>
 
 #include "core/error.h"
+#include "io/hdf5_crash_guard.h"
 #include "io/run_reader.h"
 #include "io/run_writer.h"
 #include "tests/support/synthetic_frames.h"
@@ -520,6 +525,31 @@ TEST_F(RunFileSafety, FuzzerFindingsAreRefusedWithoutAllocatingTheirClaims) {
   EXPECT_LT(u.ru_maxrss / 1024.0, 300.0) << "peak resident MiB";
 }
 
+// How a child process running `body` ends: its wait status and its stderr.
+struct ChildEnding {
+  int status = 0;
+  std::string stderr_text;
+};
+ChildEnding ending_of(const std::function<void()>& body) {
+  int fds[2];
+  if (pipe(fds) != 0) throw std::runtime_error("pipe failed");
+  std::fflush(nullptr);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    close(fds[0]);
+    dup2(fds[1], STDERR_FILENO);
+    body();
+    _exit(0);
+  }
+  close(fds[1]);
+  ChildEnding e;
+  char buffer[4096];
+  for (ssize_t n; (n = read(fds[0], buffer, sizeof buffer)) > 0;) e.stderr_text.append(buffer, static_cast<std::size_t>(n));
+  close(fds[0]);
+  waitpid(pid, &e.status, 0);
+  return e;
+}
+
 // A damaged file on which libhdf5 1.10.8 itself crashes (a null read inside
 // H5F__accum_read, found by the run-file fuzzer): the process ends with exit
 // status 1 and a message naming the file, not with "Segmentation fault".
@@ -530,13 +560,35 @@ TEST(RunFileSafetyDeathTest, AFileLibhdf5CrashesOnIsRefusedNamingIt) {
   // A chunk dimension of 0: an integer division by zero inside H5D__chunk_set_info (SIGFPE).
   EXPECT_EXIT(io::RunReader r(fs::path(HOPPER_TEST_DATA) / "damaged-hdf5-fpe.h5"), testing::ExitedWithCode(1),
               "damaged-hdf5-fpe.h5: damaged: the HDF5 library crashed reading it");
-  // A crash outside a guarded read is not mistaken for a damaged file.
-  EXPECT_EXIT(
-      {
-        io::RunReader good(fs::path(HOPPER_TEST_DATA) / "layout2.h5");
-        raise(SIGSEGV);
-      },
-      testing::KilledBySignal(SIGSEGV), "");
+  // A crash outside a guarded read, or in the project's own code while a guard
+  // is alive (a null read here, a signal raised through the C library), is not
+  // blamed on the file: it crashes (a signal, or a sanitizer's report).
+  const std::string message = io::Hdf5CrashGuard::message_for("guarded.h5");
+  const std::vector<std::pair<const char*, std::function<void()>>> crashes = {
+      {"outside a guard",
+       [] {
+         io::RunReader good(fs::path(HOPPER_TEST_DATA) / "layout2.h5");
+         raise(SIGSEGV);
+       }},
+      {"a null read under a guard",
+       [&] {
+         io::Hdf5CrashGuard guard(message);
+         int* volatile null = nullptr;
+         std::printf("%d\n", *null);
+       }},
+      {"SIGFPE raised under a guard",
+       [&] {
+         io::Hdf5CrashGuard guard(message);
+         raise(SIGFPE);
+       }},
+  };
+  for (const auto& [what, body] : crashes) {
+    const ChildEnding e = ending_of(body);
+    const bool crashed = WIFSIGNALED(e.status) || e.stderr_text.find("Sanitizer") != std::string::npos ||
+                         e.stderr_text.find("runtime error") != std::string::npos;
+    EXPECT_TRUE(crashed) << what << ": wait status " << e.status << "\n" << e.stderr_text;
+    EXPECT_EQ(e.stderr_text.find("the HDF5 library crashed"), std::string::npos) << what << ": " << e.stderr_text;
+  }
 }
 
 }  // namespace
