@@ -69,6 +69,36 @@ void read_everything(const io::RunReader& r) {
   r.read_system_stress();
 }
 
+// How a child process running `body` ends: its wait status and its stderr.
+struct ChildEnding {
+  int status = 0;
+  std::string stderr_text;
+};
+ChildEnding ending_of(const std::function<void()>& body) {
+  int fds[2];
+  if (pipe(fds) != 0) throw std::runtime_error("pipe failed");
+  std::fflush(nullptr);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    close(fds[0]);
+    dup2(fds[1], STDERR_FILENO);
+    try {
+      body();
+    } catch (const std::exception& x) {  // an uncaught exception ends the child as it would a program
+      std::fprintf(stderr, "uncaught exception: %s\n", x.what());
+      std::abort();
+    }
+    _exit(0);
+  }
+  close(fds[1]);
+  ChildEnding e;
+  char buffer[4096];
+  for (ssize_t n; (n = read(fds[0], buffer, sizeof buffer)) > 0;) e.stderr_text.append(buffer, static_cast<std::size_t>(n));
+  close(fds[0]);
+  waitpid(pid, &e.status, 0);
+  return e;
+}
+
 class RunFileSafety : public test::TempDirTest {
  protected:
   fs::path write_run(const std::string& name, std::int64_t frames, const SceneDesc& s, bool force = false) {
@@ -525,29 +555,39 @@ TEST_F(RunFileSafety, FuzzerFindingsAreRefusedWithoutAllocatingTheirClaims) {
   EXPECT_LT(u.ru_maxrss / 1024.0, 300.0) << "peak resident MiB";
 }
 
-// How a child process running `body` ends: its wait status and its stderr.
-struct ChildEnding {
-  int status = 0;
-  std::string stderr_text;
-};
-ChildEnding ending_of(const std::function<void()>& body) {
-  int fds[2];
-  if (pipe(fds) != 0) throw std::runtime_error("pipe failed");
-  std::fflush(nullptr);
-  const pid_t pid = fork();
-  if (pid == 0) {
-    close(fds[0]);
-    dup2(fds[1], STDERR_FILENO);
-    body();
-    _exit(0);
+// A quick, bounded mutation test: run files with random bytes overwritten are
+// read completely or refused with an error, each in a child process within
+// 10 s; the one other allowed ending is a fault inside libhdf5, contained by
+// the crash guard (exit status 1 and its message). The fuzz targets
+// (fuzz/, ctest -L validate) search far more widely.
+TEST_F(RunFileSafety, ByteMutatedRunFilesAreReadOrRefused) {
+  SceneDesc s = small_scene();
+  const fs::path good = write_run("good.h5", 12, s);
+  const std::string bytes = slurp(good);
+  std::mt19937 rng(2026);
+  std::uniform_int_distribution<std::size_t> where(0, bytes.size() - 1);
+  std::uniform_int_distribution<int> how_many(1, 16), value(0, 255);
+  int refused = 0, read = 0, contained = 0;
+  for (int mutant = 0; mutant < 400; ++mutant) {
+    std::string damaged = bytes;
+    for (int n = how_many(rng); n > 0; --n) damaged[where(rng)] = static_cast<char>(value(rng));
+    const fs::path p = dir_ / fmt::format("mutant{}.h5", mutant);
+    std::ofstream(p, std::ios::binary) << damaged;
+    const ChildEnding e = ending_of([&] {
+      alarm(10);
+      const std::string err = error_of([&] { read_everything(io::RunReader(p)); });
+      _exit(err == "(no error)" ? 0 : 2);
+    });
+    const bool ok_exit = WIFEXITED(e.status) && (WEXITSTATUS(e.status) == 0 || WEXITSTATUS(e.status) == 2);
+    const bool guard = WIFEXITED(e.status) && WEXITSTATUS(e.status) == 1 &&
+                       e.stderr_text.find(p.string() + ": damaged: the HDF5 library crashed reading it") != std::string::npos;
+    EXPECT_TRUE(ok_exit || guard) << "mutant " << mutant << ": wait status " << e.status << "\n" << e.stderr_text;
+    if (ok_exit) (WEXITSTATUS(e.status) == 0 ? read : refused) += 1;
+    if (guard) ++contained;
+    fs::remove(p);
   }
-  close(fds[1]);
-  ChildEnding e;
-  char buffer[4096];
-  for (ssize_t n; (n = read(fds[0], buffer, sizeof buffer)) > 0;) e.stderr_text.append(buffer, static_cast<std::size_t>(n));
-  close(fds[0]);
-  waitpid(pid, &e.status, 0);
-  return e;
+  EXPECT_GT(refused, 20);  // the mutants do reach the checks
+  RecordProperty("read", read), RecordProperty("refused", refused), RecordProperty("contained", contained);
 }
 
 // A damaged file on which libhdf5 1.10.8 itself crashes (a null read inside
