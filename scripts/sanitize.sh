@@ -18,6 +18,8 @@ export LSAN_OPTIONS="suppressions=$root/scripts/lsan.supp:print_suppressions=0"
 # A damaged run file can make HDF5 ask for terabytes: malloc then fails, as it
 # does outside ASan, and HDF5 reports an error the reader must turn into a message.
 asan="abort_on_error=1:allocator_may_return_null=1"
+# libhdf5's own overreads on damaged files, where it calls memcpy (scripts/asan.supp).
+asan="$asan:suppressions=$root/scripts/asan.supp"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 # The MPI sweeps run without leak checks: OpenMPI's components are unloaded
 # before exit, so the memory they keep has no stack to suppress it by.
