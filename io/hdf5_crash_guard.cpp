@@ -5,11 +5,9 @@
 #include <fmt/core.h>
 #include <link.h>
 #include <signal.h>
-#include <sys/syscall.h>
 #include <ucontext.h>
 #include <unistd.h>
 
-#include <atomic>
 #include <cstdint>
 #include <cstring>
 #include <mutex>
@@ -17,10 +15,9 @@
 namespace hopperflow::io {
 namespace {
 
-// The guarded thread's message, formatted beforehand, so the handler only writes.
-const char* g_message = nullptr;
-std::size_t g_message_size = 0;
-std::atomic<long> g_thread{0};  // the guarded thread's id (gettid), 0: none
+// This thread's guard: its message, formatted beforehand so that the handler
+// only writes, and the depth of nested guards (the outermost one's message).
+thread_local const std::string* t_message = nullptr;
 thread_local int t_depth = 0;
 struct sigaction g_previous_segv, g_previous_bus, g_previous_fpe;
 
@@ -109,8 +106,8 @@ bool fault_is_in_libhdf5(void* context) {
 }
 
 void on_crash(int sig, siginfo_t* info, void* context) {
-  if (g_thread.load() == static_cast<long>(syscall(SYS_gettid)) && fault_is_in_libhdf5(context)) {
-    [[maybe_unused]] const ssize_t n = write(STDERR_FILENO, g_message, g_message_size);
+  if (t_depth > 0 && t_message != nullptr && fault_is_in_libhdf5(context)) {
+    [[maybe_unused]] const ssize_t n = write(STDERR_FILENO, t_message->data(), t_message->size());
     _exit(1);
   }
   // Not libhdf5's: hand the crash to whoever handled it before.
@@ -152,16 +149,12 @@ std::string Hdf5CrashGuard::message_for(const std::filesystem::path& file) {
 
 Hdf5CrashGuard::Hdf5CrashGuard(const std::string& message) : previous_depth_(t_depth) {
   install_once();
-  if (t_depth++ == 0) {
-    g_message = message.data();
-    g_message_size = message.size();
-    g_thread.store(static_cast<long>(syscall(SYS_gettid)));
-  }
+  if (t_depth++ == 0) t_message = &message;
 }
 
 Hdf5CrashGuard::~Hdf5CrashGuard() {
   t_depth = previous_depth_;
-  if (t_depth == 0) g_thread.store(0);
+  if (t_depth == 0) t_message = nullptr;
 }
 
 }  // namespace hopperflow::io

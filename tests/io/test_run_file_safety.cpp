@@ -600,6 +600,17 @@ TEST(RunFileSafetyDeathTest, AFileLibhdf5CrashesOnIsRefusedNamingIt) {
   // A chunk dimension of 0: an integer division by zero inside H5D__chunk_set_info (SIGFPE).
   EXPECT_EXIT(io::RunReader r(fs::path(HOPPER_TEST_DATA) / "damaged-hdf5-fpe.h5"), testing::ExitedWithCode(1),
               "damaged-hdf5-fpe.h5: damaged: the HDF5 library crashed reading it");
+  // Guards are per thread: another thread's guard coming and going while this
+  // thread reads leaves this thread's guard in force.
+  EXPECT_EXIT(
+      {
+        const std::string outer_message = io::Hdf5CrashGuard::message_for(file);
+        io::Hdf5CrashGuard outer(outer_message);
+        const std::string other_message = io::Hdf5CrashGuard::message_for("other-thread.h5");
+        std::thread([&] { io::Hdf5CrashGuard other(other_message); }).join();
+        io::RunReader r(file);
+      },
+      testing::ExitedWithCode(1), "damaged-hdf5-crash.h5: damaged: the HDF5 library crashed reading it");
   // A crash outside a guarded read, or in the project's own code while a guard
   // is alive (a null read here, a signal raised through the C library), is not
   // blamed on the file: it crashes (a signal, or a sanitizer's report).
