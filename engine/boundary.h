@@ -79,9 +79,10 @@ class Boundary {
 
   // The walls, floor, outlet and lid in `near`, for a disk of radius r at p
   // with velocity v and acceleration g: calls consider(t, kind, wall) for
-  // each contact that can beat `best` (which consider lowers).
+  // each contact that can beat `best` (which consider lowers). always_inline:
+  // it runs in every prediction, and GCC stopped inlining it (docs/performance.md).
   template <class Consider>
-  void predict_walls(Vec2 p, Vec2 v, Vec2 g, double r, std::uint8_t near, const double& best,
+  [[gnu::always_inline]] void predict_walls(Vec2 p, Vec2 v, Vec2 g, double r, std::uint8_t near, const double& best,
                      Consider&& consider) const {
     if (near & kNearLeft) consider(first_downward_crossing(p.x - r, v.x, g.x), Kind::Wall, kLeft);
     if (near & kNearRight) consider(first_downward_crossing(width_ - r - p.x, -v.x, -g.x), Kind::Wall, kRight);
