@@ -7,11 +7,17 @@
 # Every input a job crashed on is replayed alone and must end with the guard's
 # message; any sanitizer report, timeout, out-of-memory or other ending fails.
 #   fuzz/run_in_forks.sh TARGET RUNS WORKDIR [libFuzzer options] CORPUS...
-# WORKDIR is emptied first; afterwards it holds the log, libFuzzer's artifacts
-# and the contained inputs (libhdf5-faults/).
+# Afterwards WORKDIR holds the log, libFuzzer's artifacts and the contained
+# inputs (libhdf5-faults/). An earlier run's WORKDIR with findings in it is
+# kept as WORKDIR.<date-time>; one without is replaced.
 set -eu
 target=$1 runs=$2 work=$3
 shift 3
+if [ -n "$(find "$work/artifacts" "$work/libhdf5-faults" -type f 2>/dev/null | head -n 1)" ]; then
+  kept="$work.$(date +%Y%m%d-%H%M%S)"
+  mv "$work" "$kept"
+  echo "run_in_forks: the earlier run's findings are kept in $kept"
+fi
 rm -rf "$work"
 mkdir -p "$work/inputs" "$work/artifacts" "$work/replay" "$work/libhdf5-faults"
 jobs=$(nproc 2>/dev/null || echo 1)
