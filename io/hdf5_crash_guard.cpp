@@ -15,42 +15,37 @@
 namespace hopperflow::io {
 namespace {
 
-// This thread's guard: its message, formatted beforehand so that the handler
-// only writes, and the depth of nested guards (the outermost one's message).
+// The message of this thread's outermost live guard (none: nullptr),
+// formatted beforehand so that the handler only writes.
 thread_local const std::string* t_message = nullptr;
-thread_local int t_depth = 0;
 struct sigaction g_previous_segv, g_previous_bus, g_previous_fpe;
 
-// Executable address ranges of libhdf5 and the C library, found once at install.
-struct Range {
-  std::uintptr_t begin = 0, end = 0;
+// Executable address ranges of one library, found once at install.
+struct Ranges {
+  static constexpr int kMax = 16;
+  struct Range {
+    std::uintptr_t begin, end;
+  } range[kMax];
+  int count = 0;
+  bool contains(std::uintptr_t address) const {
+    for (int i = 0; i < count; ++i)
+      if (address >= range[i].begin && address < range[i].end) return true;
+    return false;
+  }
 };
-constexpr int kMaxRanges = 16;
-Range g_hdf5[kMaxRanges], g_libc[kMaxRanges];
-int g_hdf5_count = 0, g_libc_count = 0;
-
-bool in(const Range* ranges, int count, std::uintptr_t address) {
-  for (int i = 0; i < count; ++i)
-    if (address >= ranges[i].begin && address < ranges[i].end) return true;
-  return false;
-}
+Ranges g_hdf5, g_libc;
 
 int collect_ranges(dl_phdr_info* info, std::size_t, void*) {
   const char* name = info->dlpi_name ? info->dlpi_name : "";
   const char* base = std::strrchr(name, '/') ? std::strrchr(name, '/') + 1 : name;
-  Range* ranges = nullptr;
-  int* count = nullptr;
-  if (std::strncmp(base, "libhdf5", 7) == 0) {
-    ranges = g_hdf5, count = &g_hdf5_count;
-  } else if (std::strncmp(base, "libc.so", 7) == 0) {
-    ranges = g_libc, count = &g_libc_count;
-  } else {
-    return 0;
-  }
-  for (int i = 0; i < info->dlpi_phnum && *count < kMaxRanges; ++i) {
+  Ranges* library = std::strncmp(base, "libhdf5", 7) == 0   ? &g_hdf5
+                    : std::strncmp(base, "libc.so", 7) == 0 ? &g_libc
+                                                            : nullptr;
+  if (library == nullptr) return 0;
+  for (int i = 0; i < info->dlpi_phnum && library->count < Ranges::kMax; ++i) {
     const ElfW(Phdr)& ph = info->dlpi_phdr[i];
     if (ph.p_type == PT_LOAD && (ph.p_flags & PF_X))
-      ranges[(*count)++] = {info->dlpi_addr + ph.p_vaddr, info->dlpi_addr + ph.p_vaddr + ph.p_memsz};
+      library->range[library->count++] = {info->dlpi_addr + ph.p_vaddr, info->dlpi_addr + ph.p_vaddr + ph.p_memsz};
   }
   return 0;
 }
@@ -91,22 +86,22 @@ bool is_interposer(std::uintptr_t address) {
 // in libhdf5. A fault in the project's own code is never blamed on the file.
 bool fault_is_in_libhdf5(void* context) {
   const std::uintptr_t pc = faulting_pc(context);
-  if (pc == 0 || g_hdf5_count == 0) return false;
-  if (in(g_hdf5, g_hdf5_count, pc)) return true;
+  if (pc == 0 || g_hdf5.count == 0) return false;
+  if (g_hdf5.contains(pc)) return true;
   void* frames[64];
   const int n = backtrace(frames, 64);
   int k = 0;
   while (k < n && reinterpret_cast<std::uintptr_t>(frames[k]) != pc) ++k;
   for (; k < n; ++k) {
     const auto address = reinterpret_cast<std::uintptr_t>(frames[k]);
-    if (in(g_hdf5, g_hdf5_count, address)) return true;
-    if (!in(g_libc, g_libc_count, address) && !is_interposer(address)) return false;
+    if (g_hdf5.contains(address)) return true;
+    if (!g_libc.contains(address) && !is_interposer(address)) return false;
   }
   return false;
 }
 
 void on_crash(int sig, siginfo_t* info, void* context) {
-  if (t_depth > 0 && t_message != nullptr && fault_is_in_libhdf5(context)) {
+  if (t_message != nullptr && fault_is_in_libhdf5(context)) {
     [[maybe_unused]] const ssize_t n = write(STDERR_FILENO, t_message->data(), t_message->size());
     _exit(1);
   }
@@ -147,14 +142,11 @@ std::string Hdf5CrashGuard::message_for(const std::filesystem::path& file) {
       file.string());
 }
 
-Hdf5CrashGuard::Hdf5CrashGuard(const std::string& message) : previous_depth_(t_depth) {
+Hdf5CrashGuard::Hdf5CrashGuard(const std::string& message) : previous_(t_message) {
   install_once();
-  if (t_depth++ == 0) t_message = &message;
+  if (t_message == nullptr) t_message = &message;  // a nested guard keeps the outermost message
 }
 
-Hdf5CrashGuard::~Hdf5CrashGuard() {
-  t_depth = previous_depth_;
-  if (t_depth == 0) t_message = nullptr;
-}
+Hdf5CrashGuard::~Hdf5CrashGuard() { t_message = previous_; }
 
 }  // namespace hopperflow::io

@@ -25,7 +25,7 @@ class Hdf5CrashGuard {
   Hdf5CrashGuard& operator=(const Hdf5CrashGuard&) = delete;
 
  private:
-  int previous_depth_;
+  const std::string* previous_;  // the thread's guard message before this one
 };
 
 }  // namespace hopperflow::io
