@@ -261,6 +261,8 @@ void read_rows(hid_t dset, hid_t mem_type, hsize_t first, hsize_t count, void* o
                "cannot read dataset (damaged file?)");
 }
 
+double most_unpacked_bytes(std::uintmax_t file_bytes) { return 1100.0 * static_cast<double>(file_bytes) + (1 << 20); }
+
 std::string implausible_storage(hid_t dset, std::uintmax_t file_bytes) {
   Handle dcpl(H5Dget_create_plist(dset));
   Handle type(H5Dget_type(dset));
@@ -291,8 +293,7 @@ std::string implausible_storage(hid_t dset, std::uintmax_t file_bytes) {
       if (rank <= 0) return "has a chunked layout without chunk dimensions";
       double bytes = type_bytes;
       for (int k = 0; k < rank; ++k) bytes *= static_cast<double>(chunk[k]);
-      // Deflate packs at most ~1032:1.
-      if (bytes > 1100.0 * file + (1 << 20))
+      if (bytes > most_unpacked_bytes(file_bytes))
         return fmt::format("has chunks of {:.3g} bytes, more than a file of {} bytes can hold", bytes, file_bytes);
       return "";
     }

@@ -74,6 +74,11 @@ std::vector<hsize_t> dataset_dims(hid_t dset, const std::string& ctx);
 // Reads rows [first, first+count) of a dataset along its first dimension.
 void read_rows(hid_t dset, hid_t mem_type, hsize_t first, hsize_t count, void* out, const std::string& ctx);
 
+// The most bytes a file of `file_bytes` bytes can unpack to: deflate packs at
+// most ~1032:1 (with 1 MiB to spare for small files). More is damage, and must
+// not be allocated.
+double most_unpacked_bytes(std::uintmax_t file_bytes);
+
 // Why a dataset's storage cannot be in a file of `file_bytes` bytes, or "" if
 // it can: contiguous data past the end of the file, or chunks larger than
 // deflate could unpack from it (a damaged layout message otherwise makes HDF5

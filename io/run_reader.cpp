@@ -239,11 +239,11 @@ class RunReaderImpl {
       throw Error(fmt::format("{}: {} has shape {}], expected {}", ctx_, path, got, want));
     }
     if (const auto why = h5::implausible_storage(d.get(), file_bytes_); !why.empty()) damaged(path, why);
-    // Deflate packs at most ~1032:1: a larger extent is damage, and must not be allocated.
+    // An extent larger than the file can unpack to is damage, and must not be allocated.
     Handle type(H5Dget_type(d.get()));
     double bytes = static_cast<double>(dims[0]) * static_cast<double>(type ? H5Tget_size(type.get()) : 1);
     for (auto r : row_dims) bytes *= static_cast<double>(r);
-    if (bytes > 1100.0 * static_cast<double>(file_bytes_) + (1 << 20))
+    if (bytes > h5::most_unpacked_bytes(file_bytes_))
       damaged(path, fmt::format("has {} rows ({:.3g} bytes), more than a file of {} bytes can hold", dims[0], bytes,
                                 file_bytes_));
     datasets_.emplace(path, std::move(d));
